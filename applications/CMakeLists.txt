@@ -1,0 +1,6 @@
+add_executable(sphFoam solvers/sphFoam/sphFoam.cpp)
+target_link_libraries(sphFoam PRIVATE sph)
+add_executable(sphSeed preProcessing/sphSeed/sphSeed.cpp)
+target_link_libraries(sphSeed PRIVATE sph)
+add_executable(sphBenchmark benchmark/sphBenchmark/sphBenchmark.cpp)
+target_link_libraries(sphBenchmark PRIVATE sph)

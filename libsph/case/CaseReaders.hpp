@@ -1,0 +1,19 @@
+#pragma once
+// Readers for the case dictionaries. Each reads <caseDir>/<constant|system>/<name>, validates every key and
+// value and returns a plain struct. Any problem throws InputError("file:line: key: what is wrong"): unknown
+// keys (with the nearest valid key suggested), missing required keys, wrong types, out-of-range or inconsistent
+// values, a missing file, invalid YAML.
+#include "case/CaseConfig.hpp"
+#include <filesystem>
+
+namespace sph {
+
+TransportProperties readTransportProperties(const std::filesystem::path& caseDir);
+Gravity readGravity(const std::filesystem::path& caseDir);
+ControlDict readControlDict(const std::filesystem::path& caseDir);
+SphSchemes readSphSchemes(const std::filesystem::path& caseDir);
+SeedDict readSeedDict(const std::filesystem::path& caseDir);
+ProbesDict readProbesDict(const std::filesystem::path& caseDir);
+SurgeFrontDict readSurgeFrontDict(const std::filesystem::path& caseDir);
+
+} // namespace sph

@@ -1,0 +1,71 @@
+#pragma once
+// The engine interface: one call advances the whole particle system by many steps. Engines own the device
+// (or host) arrays, the neighbour search and the reductions; the physics they call lives in libsph/physics.
+#include "case/CaseConfig.hpp"
+#include "particles/ParticleSet.hpp"
+#include "physics/SphParams.hpp"
+#include <memory>
+#include <string>
+
+namespace sph {
+
+template <int D> struct EngineSettings {
+    SphParams<D, double> params;  // converted to float by the CUDA engine
+    IntegratorType integrator = IntegratorType::predictorCorrector;
+    NeighbourSearch neighbourSearch = NeighbourSearch::cellList;
+    bool adjustTimeStep = true;
+    double maxCo = 0.2;           // -, CFL number
+    double deltaT = 1e-4;         // s, fixed step (or the first one when adjusting)
+    double maxDeltaT = 1e30;      // s
+    double minDeltaT = 1e-12;     // s, a step below this is a numerical fault
+    double rhoMinFactor = 0.5;    // fault when rho < rhoMinFactor * rho0 ...
+    double rhoMaxFactor = 2.0;    // ... or rho > rhoMaxFactor * rho0
+    double verletSkin = 0.1;      // -, skin as a fraction of the kernel radius (CUDA engine)
+    CaseMeta meta;                // domain used for the cell grid
+};
+
+struct AdvanceResult {
+    long steps = 0;         // steps taken by this call
+    bool fault = false;     // a NaN/Inf, density out of band or collapsing step was detected
+    std::string faultMessage;
+};
+
+struct Diagnostics {
+    double fluidMass = 0;      // kg (2D: kg/m)
+    double momentum[3] = {0, 0, 0};
+    double kineticEnergy = 0;  // J
+    double internalEnergy = 0; // J
+    double potentialEnergy = 0; // J, -m g.x
+    double totalEnergy() const { return kineticEnergy + internalEnergy + potentialEnergy; }
+    double minRho = 0, maxRho = 0;
+    double maxSpeed = 0;
+};
+
+template <int D> class Engine {
+  public:
+    virtual ~Engine() = default;
+    virtual std::string name() const = 0;
+    virtual void setState(const ParticleSet<D>& ps, const TimeState& ts) = 0;
+    // Copies the current state to the host, in the particle order of setState (ids are carried).
+    virtual void getState(ParticleSet<D>& ps, TimeState& ts) = 0;
+    // Advances until the time reaches tTarget (the last step is shortened to land on it exactly) or maxSteps
+    // steps were taken, whichever comes first.
+    virtual AdvanceResult advance(double tTarget, long maxSteps) = 0;
+    virtual Diagnostics diagnostics() = 0;
+    // Approximate device/host bytes held per particle, for the benchmark report.
+    virtual double bytesPerParticle() const = 0;
+};
+
+// Whole-system diagnostics from a host particle set; both engines report through this so the numbers are
+// defined once.
+template <int D> Diagnostics computeDiagnostics(const ParticleSet<D>& ps, const Vec<D, double>& g);
+
+// Creates the engine named by choice. automatic picks CUDA when a device is usable and otherwise the CPU,
+// appending the reason to log. cuda without a usable device throws.
+template <int D>
+std::unique_ptr<Engine<D>> makeEngine(EngineChoice choice, const EngineSettings<D>& s, std::string& log);
+
+// Whether this build has the CUDA engine and a usable device; why explains a "no".
+bool cudaEngineAvailable(std::string& why);
+
+} // namespace sph

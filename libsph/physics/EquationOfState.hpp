@@ -1,0 +1,34 @@
+#pragma once
+// Tait equation of state for weakly compressible SPH (Monaghan 1994, eq. 3.3 / Batchelor 1967):
+//   P = B [ (rho/rho0)^gamma - 1 ],  B = rho0 c0^2 / gamma,
+// with c0 chosen so that the Mach number stays below 0.1 (c0^2 = 200 g H in Monaghan 1994, sec. 3).
+#include "core/HostDevice.hpp"
+#include <cmath>
+
+namespace sph {
+
+template <class T> struct TaitParams {
+    T rho0;
+    T B;
+    T gamma;
+    T c0;
+};
+
+template <class T> SPH_HD T taitPressure(const TaitParams<T>& e, T rho) {
+    return e.B * (pow(rho / e.rho0, e.gamma) - T(1));
+}
+
+// c^2 = dP/drho = c0^2 (rho/rho0)^(gamma - 1)
+template <class T> SPH_HD T taitSoundSpeed(const TaitParams<T>& e, T rho) {
+    return e.c0 * sqrt(pow(rho / e.rho0, e.gamma - T(1)));
+}
+
+// Inverse of the Tait equation: rho = rho0 (1 + P/B)^(1/gamma). Used by the hydrostatic start.
+template <class T> SPH_HD T taitDensity(const TaitParams<T>& e, T p) {
+    return e.rho0 * pow(T(1) + p / e.B, T(1) / e.gamma);
+}
+
+// Hydrostatic pressure at depth (surface - y) below the free surface: P = rho0 g (H - y) (Monaghan 1994, sec. 3).
+template <class T> SPH_HD T hydrostaticPressure(T rho0, T gMagnitude, T depth) { return rho0 * gMagnitude * depth; }
+
+} // namespace sph

@@ -1,0 +1,66 @@
+#pragma once
+// Per-particle integrator updates shared by both engines. The engines only loop over particles and keep the
+// arrays; the arithmetic of every scheme lives here.
+#include "physics/FluidPair.hpp"
+
+namespace sph {
+
+enum class IntegratorType { predictorCorrector, leapfrog };
+
+// The integrated per-particle state.
+template <int D, class T> struct Kinematics {
+    Vec<D, T> x;
+    Vec<D, T> v;
+    T rho;
+    T e;
+};
+
+// Predictor-corrector of Monaghan 1994 (sec. 5, after Monaghan 1989): two rate evaluations per step.
+//   predict: q_{n+1/2} = q_n + dt/2 (dq/dt)_n                      for q = v, rho, e;  x with the XSPH velocity
+//   correct: q_{n+1/2} = q_n + dt/2 (dq/dt)_{n+1/2};   q_{n+1} = 2 q_{n+1/2} - q_n = q_n + dt (dq/dt)_{n+1/2}
+template <int D, class T>
+SPH_HD Kinematics<D, T> pcPredict(const Kinematics<D, T>& s0, const ParticleRates<D, T>& r, T dt) {
+    T hdt = T(0.5) * dt;
+    return {s0.x + hdt * (s0.v + r.xsph), s0.v + hdt * r.dvdt, s0.rho + hdt * r.drhodt, s0.e + hdt * r.dedt};
+}
+
+// vHalf is the predicted half-step velocity the rates were evaluated with; the position uses the XSPH
+// velocity at the half step.
+template <int D, class T>
+SPH_HD Kinematics<D, T> pcCorrect(const Kinematics<D, T>& s0, const Vec<D, T>& vHalf,
+                                  const ParticleRates<D, T>& rHalf, T dt) {
+    return {s0.x + dt * (vHalf + rHalf.xsph), s0.v + dt * rHalf.dvdt, s0.rho + dt * rHalf.drhodt,
+            s0.e + dt * rHalf.dedt};
+}
+
+// Leapfrog in velocity-Verlet (kick-drift-kick) form with one rate evaluation per step (Monaghan 2005,
+// Rep. Prog. Phys. 68:1703, sec. 9.1): the rates at n+1 are evaluated with the velocity and density predicted
+// to n+1, then the closing half kick replaces the predicted half of the update.
+//   x_{n+1} = x_n + dt (v_n + xsph_n) + dt^2/2 a_n ;   q* = q_n + dt (dq/dt)_n
+template <int D, class T>
+SPH_HD Kinematics<D, T> leapfrogDriftPredict(const Kinematics<D, T>& s, const ParticleRates<D, T>& rn, T dt) {
+    return {s.x + dt * (s.v + rn.xsph) + (T(0.5) * dt * dt) * rn.dvdt, s.v + dt * rn.dvdt,
+            s.rho + dt * rn.drhodt, s.e + dt * rn.dedt};
+}
+//   q_{n+1} = q* + dt/2 [ (dq/dt)_{n+1} - (dq/dt)_n ]  =  q_n + dt/2 [ (dq/dt)_n + (dq/dt)_{n+1} ]
+template <int D, class T>
+SPH_HD Kinematics<D, T> leapfrogCorrect(const Kinematics<D, T>& sPred, const ParticleRates<D, T>& rn,
+                                        const ParticleRates<D, T>& rn1, T dt) {
+    T hdt = T(0.5) * dt;
+    return {sPred.x, sPred.v + hdt * (rn1.dvdt - rn.dvdt), sPred.rho + hdt * (rn1.drhodt - rn.drhodt),
+            sPred.e + hdt * (rn1.dedt - rn.dedt)};
+}
+
+// Largest stable step for one particle (Monaghan & Kos 1999, J. Waterw. Port Coastal Ocean Eng. 125:145, eq. 9-10):
+//   dt_f = sqrt(h / |a_i|),  dt_cv = h / (c_i + 0.6 (alpha c_i + beta max_j mu_ij)).
+// The global step is CFL * min_i min(dt_f, dt_cv).
+template <int D, class T>
+SPH_HD T particleStableDt(const SphParams<D, T>& prm, T c, const Vec<D, T>& a, T maxMu) {
+    T h = prm.kernel.h;
+    T a2 = norm2(a);
+    T dtf = a2 > T(0) ? sqrt(h / sqrt(a2)) : T(1e30);
+    T dtcv = h / (c + T(0.6) * (prm.alpha * c + prm.beta * maxMu));
+    return dtf < dtcv ? dtf : dtcv;
+}
+
+} // namespace sph
