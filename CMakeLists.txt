@@ -19,7 +19,9 @@ if(SPHFOAM_CUDA)
       set(CMAKE_CUDA_ARCHITECTURES 90) # sm_90 machine code plus compute_90 PTX
     endif()
     enable_language(CUDA)
-    set(CMAKE_CUDA_STANDARD 20)
+    # CMake 3.25 does not know nvcc's C++20 flag; the CUDA translation units are C++17 (the shared physics
+    # headers use nothing newer), the host code C++20.
+    set(CMAKE_CUDA_STANDARD 17)
     set(CMAKE_CUDA_STANDARD_REQUIRED ON)
     set(SPHFOAM_HAVE_CUDA ON)
   endif()

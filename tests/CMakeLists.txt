@@ -30,9 +30,13 @@ if(GPU_TESTS)
 endif()
 
 # Script tests (end to end, VTK read-back): tests/e2e/*.sh, each run with the source and build dirs.
+# They build nothing: helpers such as writeVtkSample are ordinary targets of the normal build. Exit code 77
+# means a prerequisite (e.g. python3-vtk9) is missing and is reported as skipped.
+add_executable(writeVtkSample tools/writeVtkSample.cpp)
+target_link_libraries(writeVtkSample PRIVATE sph)
 file(GLOB E2E_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
 foreach(t ${E2E_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME e2e.${name} COMMAND bash ${t} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(e2e.${name} PROPERTIES LABELS "e2e" TIMEOUT 900)
+  set_tests_properties(e2e.${name} PROPERTIES LABELS "e2e" TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()

@@ -1,4 +1,2 @@
-add_executable(surgeFront surgeFront/surgeFront.cpp)
-target_link_libraries(surgeFront PRIVATE sph)
-add_executable(probes probes/probes.cpp)
-target_link_libraries(probes PRIVATE sph)
+sphfoam_app(surgeFront surgeFront/surgeFront.cpp)
+sphfoam_app(probes probes/probes.cpp)

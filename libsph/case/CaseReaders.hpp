@@ -4,6 +4,7 @@
 // keys (with the nearest valid key suggested), missing required keys, wrong types, out-of-range or inconsistent
 // values, a missing file, invalid YAML.
 #include "case/CaseConfig.hpp"
+#include "core/Error.hpp"
 #include <filesystem>
 
 namespace sph {

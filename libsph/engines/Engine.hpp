@@ -67,5 +67,7 @@ std::unique_ptr<Engine<D>> makeEngine(EngineChoice choice, const EngineSettings<
 
 // Whether this build has the CUDA engine and a usable device; why explains a "no".
 bool cudaEngineAvailable(std::string& why);
+// "NVIDIA H100 80GB HBM3, sm_90, 132 SMs, 79.2 GiB", or why there is none.
+std::string cudaDeviceName();
 
 } // namespace sph

@@ -3,6 +3,7 @@
 // Each kernel provides W and the factor F with grad_i W_ij = F(r) * r_ij (r_ij = x_i - x_j), which avoids
 // the 1/r singularity of dW/dr * r_ij / r at r -> 0.
 #include "core/HostDevice.hpp"
+#include <cmath>
 
 namespace sph {
 

@@ -1,0 +1,23 @@
+// sphFoam: the weakly compressible SPH time-stepping solver for a case directory.
+#include "case/CaseConfig.hpp"
+#include "core/Error.hpp"
+#include "run/CommandLine.hpp"
+#include "run/Solver.hpp"
+#include <iostream>
+
+int main(int argc, char** argv) {
+    sph::ToolDescription tool{"sphFoam",
+                              "Advances the particles of a case from its start time to endTime (system/controlDict).",
+                              {{"-engine", "auto|cpu|cuda, overrides controlDict's engine"}},
+                              {}};
+    return sph::runTool(argc, argv, tool, [](const sph::CommandLine& cmd) {
+        sph::SolverOptions opt;
+        opt.caseDir = cmd.caseDir;
+        std::string e = cmd.get("-engine", "");
+        if (e == "cpu") opt.engine = sph::EngineChoice::cpu;
+        else if (e == "cuda") opt.engine = sph::EngineChoice::cuda;
+        else if (e == "auto") opt.engine = sph::EngineChoice::automatic;
+        else if (!e.empty()) throw sph::Error("sphFoam: -engine must be auto, cpu or cuda, not '" + e + "'");
+        sph::runSolver(opt, std::cout);
+    });
+}

@@ -1,0 +1,149 @@
+// Readers of the small dictionaries; seedDict, the largest, is in ReadSeedDict.cpp.
+#include "case/CaseReaders.hpp"
+#include "case/Dictionary.hpp"
+
+namespace sph {
+namespace fs = std::filesystem;
+
+TransportProperties readTransportProperties(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "constant" / "transportProperties");
+    d.allowKeys({"rho0", "gamma", "c0", "B", "c0Factor", "alpha", "beta"});
+    TransportProperties t;
+    t.rho0 = d.number("rho0", Range::positive());
+    t.gamma = d.number("gamma", t.gamma, Range::atLeast(1));
+    t.c0 = d.optionalNumber("c0", Range::positive());
+    t.B = d.optionalNumber("B", Range::positive());
+    if (t.c0 && t.B) {
+        // Blame the one given last: the user most likely added it without removing the other.
+        const char* second = d.lineOf("c0") > d.lineOf("B") ? "c0" : "B";
+        throw d.error(second, "c0 and B are both given; give only one (B = rho0 c0^2 / gamma)");
+    }
+    t.c0Factor = d.number("c0Factor", t.c0Factor, Range::positive());
+    t.alpha = d.number("alpha", t.alpha, Range::nonNegative());
+    t.beta = d.number("beta", t.beta, Range::nonNegative());
+    d.finish();
+    return t;
+}
+
+Gravity readGravity(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "constant" / "g");
+    d.allowKeys({"value"});
+    Gravity g;
+    // Three components even in 2D, so a 2D case cannot silently drop a z component someone meant.
+    g.value = d.point("value", 3);
+    d.finish();
+    return g;
+}
+
+ControlDict readControlDict(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "system" / "controlDict");
+    d.allowKeys({"engine", "startFrom", "endTime", "deltaT", "adjustTimeStep", "maxCo", "maxDeltaT",
+                 "writeInterval", "writeFormat", "maxSteps"});
+    ControlDict c;
+    c.engine = d.choice(
+        "engine", c.engine,
+        {{"auto", EngineChoice::automatic}, {"cpu", EngineChoice::cpu}, {"cuda", EngineChoice::cuda}});
+    c.startFrom = d.choice("startFrom", c.startFrom,
+                           {{"startTime", StartFrom::startTime}, {"latestTime", StartFrom::latestTime}});
+    c.endTime = d.number("endTime", Range::positive());
+    c.deltaT = d.number("deltaT", Range::positive());
+    c.adjustTimeStep = d.boolean("adjustTimeStep", c.adjustTimeStep);
+    c.maxCo = d.number("maxCo", c.maxCo, Range::leftOpen(0, 1));
+    c.maxDeltaT = d.number("maxDeltaT", c.maxDeltaT, Range::positive());
+    c.writeInterval = d.number("writeInterval", Range::positive());
+    c.writeFormat = d.choice("writeFormat", c.writeFormat,
+                             {{"binary", WriteFormat::binary}, {"ascii", WriteFormat::ascii}});
+    c.maxSteps = d.optionalInteger("maxSteps", Range::positive());
+    d.finish();
+    return c;
+}
+
+SphSchemes readSphSchemes(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "system" / "sphSchemes");
+    d.allowKeys({"kernel", "hOverDx", "neighbourSearch", "integrator", "xsph", "boundaryForce", "gpu"});
+    SphSchemes s;
+    s.kernel = d.choice("kernel", s.kernel,
+                        {{"gaussian", KernelType::gaussian},
+                         {"wendlandC2", KernelType::wendlandC2},
+                         {"cubicSpline", KernelType::cubicSpline}});
+    // h < dx leaves too few neighbours inside the support for the summations to mean anything.
+    s.hOverDx = d.number("hOverDx", s.hOverDx, Range::atLeast(1));
+    s.neighbourSearch =
+        d.choice("neighbourSearch", s.neighbourSearch,
+                 {{"cellList", NeighbourSearch::cellList}, {"allPairs", NeighbourSearch::allPairs}});
+    s.integrator = d.choice(
+        "integrator", s.integrator,
+        {{"predictorCorrector", IntegratorType::predictorCorrector}, {"leapfrog", IntegratorType::leapfrog}});
+
+    Dictionary xsph = d.subDict("xsph");
+    xsph.allowKeys({"epsilon"});
+    s.xsphEpsilon = xsph.number("epsilon", s.xsphEpsilon, Range::closed(0, 1));
+    xsph.finish();
+
+    Dictionary bf = d.subDict("boundaryForce");
+    bf.allowKeys({"type", "D", "p1", "p2", "r0"});
+    // Only one boundary force exists; the key is there so a case states which one it relies on.
+    enum class BoundaryForceType { lennardJones };
+    (void)bf.choice("type", BoundaryForceType::lennardJones,
+                    {{"lennardJones", BoundaryForceType::lennardJones}});
+    s.ljD = bf.number("D", s.ljD, Range::nonNegative());
+    // The upper bound only keeps the exponents in an int; physical choices are (12, 4) or (4, 2).
+    s.ljP1 = static_cast<int>(bf.integer("p1", s.ljP1, Range::leftOpen(0, 1000)));
+    s.ljP2 = static_cast<int>(bf.integer("p2", s.ljP2, Range::leftOpen(0, 1000)));
+    if (s.ljP1 <= s.ljP2) {
+        // The force must be repulsive at short range, which needs the first exponent to dominate.
+        const char* key = bf.has("p2") ? "p2" : "p1";
+        throw bf.error(key, "p1 must be greater than p2 (p1 = " + std::to_string(s.ljP1) +
+                                ", p2 = " + std::to_string(s.ljP2) + ")");
+    }
+    s.ljR0 = bf.optionalNumber("r0", Range::positive());
+    bf.finish();
+
+    Dictionary gpu = d.subDict("gpu");
+    gpu.allowKeys({"verletSkin"});
+    s.verletSkin = gpu.number("verletSkin", s.verletSkin, Range::closed(0, 1));
+    gpu.finish();
+
+    d.finish();
+    return s;
+}
+
+ProbesDict readProbesDict(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "system" / "probesDict");
+    d.allowKeys({"pressureProbes", "heightGauges"});
+    ProbesDict p;
+    // The dimension lives in seedDict, which this utility does not need: take 2 or 3 components as given.
+    p.pressureProbes = d.pointList("pressureProbes", 0);
+
+    const auto gauges = d.sequence("heightGauges");
+    for (std::size_t i = 0; i < gauges.size(); ++i) {
+        const std::string key = "heightGauges[" + std::to_string(i) + "]";
+        const int line = Dictionary::lineOf(gauges[i], d.lineOf("heightGauges"));
+        if (gauges[i].IsScalar()) {
+            if (!p.gauges.empty())
+                throw d.errorAt(line, key, "mixes x positions (2D) with [x, z] pairs (3D); use one form");
+            p.gaugeX.push_back(d.toNumber(gauges[i], key, line));
+        } else {
+            if (!p.gaugeX.empty())
+                throw d.errorAt(line, key, "mixes x positions (2D) with [x, z] pairs (3D); use one form");
+            const Point3 xz = d.toPoint(gauges[i], key, line, 2);
+            p.gauges.push_back({xz[0], 0, xz[1]});
+        }
+    }
+    d.finish();
+    return p;
+}
+
+SurgeFrontDict readSurgeFrontDict(const fs::path& caseDir) {
+    Dictionary d = Dictionary::load(caseDir / "system" / "surgeFrontDict");
+    d.allowKeys({"columnWidth", "originX", "floorBand", "maxGap"});
+    SurgeFrontDict s;
+    s.columnWidth = d.number("columnWidth", Range::positive());
+    s.originX = d.number("originX", s.originX, Range::any());
+    s.floorBand = d.number("floorBand", s.floorBand, Range::nonNegative());
+    s.maxGap = d.number("maxGap", s.maxGap, Range::nonNegative());
+    d.finish();
+    return s;
+}
+
+} // namespace sph

@@ -1,0 +1,184 @@
+#include "engines/cpu/CpuEngine.hpp"
+#include "core/Error.hpp"
+#include "physics/NeighbourContribution.hpp"
+#include <cmath>
+#include <fmt/format.h>
+
+namespace sph {
+
+template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {}
+
+template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
+    ps_ = ps;
+    ts_ = ts;
+    fluid_.clear();
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.kind[i] == ParticleKind::fluid) fluid_.push_back(std::uint32_t(i));
+    ratesValid_ = false;
+}
+
+template <int D> void CpuEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts) {
+    ps = ps_;
+    ts = ts_;
+}
+
+template <int D> typename CpuEngine<D>::K CpuEngine<D>::load(const ParticleSet<D>& p, std::size_t i) const {
+    K k;
+    for (int a = 0; a < D; ++a) {
+        k.x[a] = p.x[a][i];
+        k.v[a] = p.v[a][i];
+    }
+    k.rho = p.rho[i];
+    k.e = p.e[i];
+    return k;
+}
+
+template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, const K& k) const {
+    for (int a = 0; a < D; ++a) {
+        p.x[a][i] = k.x[a];
+        p.v[a][i] = k.v[a];
+    }
+    p.rho[i] = k.rho;
+    p.e[i] = k.e;
+}
+
+template <int D> void CpuEngine<D>::buildNeighbours() {
+    std::array<const double*, D> x;
+    for (int a = 0; a < D; ++a) x[a] = ps_.x[a].data();
+    double radius = interactionRadius(s_.params);
+    if (s_.neighbourSearch == NeighbourSearch::allPairs)
+        nl_.buildAllPairs(x, ps_.size(), radius);
+    else
+        nl_.buildCellList(x, ps_.size(), radius, s_.meta.domainMin.data(), s_.meta.domainMax.data());
+}
+
+template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
+    buildNeighbours();
+    const std::size_t n = ps_.size();
+    const auto& prm = s_.params;
+    fluidState_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        K k = load(ps_, i);
+        fluidState_[i] = makeFluidState(prm, k.x, k.v, k.rho, ps_.m[i]);
+    }
+    out.assign(n, R::zero());
+    const std::size_t nf = fluid_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < nf; ++f) {
+        std::uint32_t i = fluid_[f];
+        R r = R::zero();
+        for (const std::uint32_t* j = nl_.begin(i); j != nl_.end(i); ++j)
+            accumulateNeighbour(prm, fluidState_[i], fluidState_[*j], ps_.kind[*j] == ParticleKind::boundary, r);
+        finishRates(prm, r);
+        out[i] = r;
+    }
+}
+
+template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) const {
+    if (!s_.adjustTimeStep) return s_.deltaT;
+    double dt = 1e30;
+    // Serial min over fluid particles: order-independent, so deterministic.
+    for (std::uint32_t i : fluid_) {
+        double c = taitSoundSpeed(s_.params.eos, ps_.rho[i]);
+        double d = particleStableDt(s_.params, c, r[i].dvdt, r[i].maxMu);
+        if (!(d >= dt)) dt = d; // also catches NaN
+    }
+    return std::min(s_.maxCo * dt, s_.maxDeltaT);
+}
+
+template <int D> void CpuEngine<D>::stepPredictorCorrector(double dt) {
+    saved_ = ps_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < fluid_.size(); ++f) {
+        std::uint32_t i = fluid_[f];
+        store(ps_, i, pcPredict(load(saved_, i), rates_[i], dt));
+    }
+    evaluateRates(ratesNew_);
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < fluid_.size(); ++f) {
+        std::uint32_t i = fluid_[f];
+        Vec<D, double> vHalf = load(ps_, i).v;
+        store(ps_, i, pcCorrect(load(saved_, i), vHalf, ratesNew_[i], dt));
+    }
+    ratesValid_ = false; // the next step evaluates at the corrected state
+}
+
+template <int D> void CpuEngine<D>::stepLeapfrog(double dt) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < fluid_.size(); ++f) {
+        std::uint32_t i = fluid_[f];
+        store(ps_, i, leapfrogDriftPredict(load(ps_, i), rates_[i], dt));
+    }
+    evaluateRates(ratesNew_);
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < fluid_.size(); ++f) {
+        std::uint32_t i = fluid_[f];
+        store(ps_, i, leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt));
+    }
+    std::swap(rates_, ratesNew_); // rates at n+1 become the start-of-step rates of the next step
+}
+
+// A non-finite value or a density outside the configured band is a numerical fault: report the first
+// offending particle (lowest index, so the message is deterministic).
+template <int D> bool CpuEngine<D>::checkState(AdvanceResult& res) const {
+    const double lo = s_.rhoMinFactor * s_.params.eos.rho0, hi = s_.rhoMaxFactor * s_.params.eos.rho0;
+    for (std::uint32_t i : fluid_) {
+        K k = load(ps_, i);
+        bool finite = std::isfinite(k.rho) && std::isfinite(k.e);
+        for (int a = 0; a < D; ++a) finite = finite && std::isfinite(k.x[a]) && std::isfinite(k.v[a]);
+        const char* what = !finite ? "non-finite value" : (k.rho < lo || k.rho > hi) ? "density out of band" : nullptr;
+        if (!what) continue;
+        res.fault = true;
+        res.faultMessage = fmt::format("{} at particle id {} (x = {}, rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])",
+                                       what, ps_.id[i], fmt::join(k.x.c, k.x.c + D, " "), k.rho, lo, hi);
+        return false;
+    }
+    return true;
+}
+
+template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSteps) {
+    AdvanceResult res;
+    const double tiny = 1e-12 * std::max(1.0, std::abs(tTarget));
+    while (res.steps < maxSteps && ts_.time < tTarget - tiny) {
+        if (!ratesValid_) {
+            evaluateRates(rates_);
+            ratesValid_ = true;
+        }
+        double dt = stableDeltaT(rates_);
+        if (!(dt >= s_.minDeltaT)) {
+            res.fault = true;
+            res.faultMessage = fmt::format("time step {:.3g} s fell below the floor {:.3g} s", dt, s_.minDeltaT);
+            return res;
+        }
+        // Shorten the last step to land on the target; avoid a sliver of a step just before it.
+        double remaining = tTarget - ts_.time;
+        bool lands = dt > remaining || remaining - dt < 0.01 * dt;
+        if (lands) dt = remaining;
+        if (s_.integrator == IntegratorType::predictorCorrector)
+            stepPredictorCorrector(dt);
+        else
+            stepLeapfrog(dt);
+        ts_.time = lands ? tTarget : ts_.time + dt;
+        ts_.step += 1;
+        ts_.deltaT = dt;
+        ++res.steps;
+        if (!checkState(res)) return res;
+    }
+    return res;
+}
+
+template <int D> Diagnostics CpuEngine<D>::diagnostics() { return computeDiagnostics(ps_, s_.params.g); }
+
+template <int D> double CpuEngine<D>::bytesPerParticle() const {
+    // state (x, v, rho, e, m, kind, id) + saved copy + two rate buffers + fluid state + neighbour list
+    double state = (2 * D + 3) * 8.0 + 1 + 8;
+    double rates = 2.0 * sizeof(R) + sizeof(FluidState<D, double>);
+    double nl = ps_.size() ? 4.0 * double(nl_.totalPairs()) / double(ps_.size()) + 8 : 0;
+    return 2 * state + rates + nl;
+}
+
+template class CpuEngine<2>;
+template class CpuEngine<3>;
+
+} // namespace sph

@@ -1,0 +1,49 @@
+#pragma once
+// The reference engine: double precision, OpenMP over particles, deterministic (each particle's sums are done
+// by one thread in a fixed neighbour order, reductions in a fixed order).
+#include "engines/Engine.hpp"
+#include "neighbours/NeighbourList.hpp"
+#include "physics/Integrators.hpp"
+
+namespace sph {
+
+template <int D> class CpuEngine final : public Engine<D> {
+  public:
+    explicit CpuEngine(const EngineSettings<D>& s);
+    std::string name() const override { return "cpu"; }
+    void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
+    void getState(ParticleSet<D>& ps, TimeState& ts) override;
+    AdvanceResult advance(double tTarget, long maxSteps) override;
+    Diagnostics diagnostics() override;
+    double bytesPerParticle() const override;
+
+    // Exposed for tests: the neighbour list of the current positions.
+    const NeighbourList<D>& neighbours() { buildNeighbours(); return nl_; }
+
+  private:
+    using K = Kinematics<D, double>;
+    using R = ParticleRates<D, double>;
+    void buildNeighbours();
+    void evaluateRates(std::vector<R>& out);
+    double stableDeltaT(const std::vector<R>& r) const;
+    bool checkState(AdvanceResult& res) const;
+    void stepPredictorCorrector(double dt);
+    void stepLeapfrog(double dt);
+
+    EngineSettings<D> s_;
+    ParticleSet<D> ps_;
+    TimeState ts_;
+    std::vector<std::uint32_t> fluid_; // indices of fluid particles (boundaries are fixed)
+    K load(const ParticleSet<D>& p, std::size_t i) const;
+    void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
+
+    // ps_ is the state (structure of arrays); saved_ holds the start-of-step state of the predictor-corrector.
+    // Rates are per-step scratch, one struct per particle.
+    ParticleSet<D> saved_;
+    std::vector<R> rates_, ratesNew_;
+    bool ratesValid_ = false;
+    std::vector<FluidState<D, double>> fluidState_;
+    NeighbourList<D> nl_;
+};
+
+} // namespace sph

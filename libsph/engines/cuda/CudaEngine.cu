@@ -1,0 +1,335 @@
+#include "engines/cuda/CellSortKernels.cuh"
+#include "engines/cuda/CudaCheck.hpp"
+#include "engines/cuda/CudaEngine.cuh"
+#include "engines/cuda/CudaEngineFactory.hpp"
+#include <algorithm>
+#include <cmath>
+#include <cub/device/device_scan.cuh>
+#include <fmt/format.h>
+
+namespace sph::cuda {
+
+namespace {
+constexpr int kBlock = 128;
+int blocks(long long n) { return int((n + kBlock - 1) / kBlock); }
+
+template <int D> SphParams<D, float> toFloat(const SphParams<D, double>& p) {
+    SphParams<D, float> f;
+    f.kernel = {p.kernel.type, float(p.kernel.h), float(p.kernel.invH2), float(p.kernel.sigma), float(p.kernel.radius)};
+    f.eos = {float(p.eos.rho0), float(p.eos.B), float(p.eos.gamma), float(p.eos.c0)};
+    f.alpha = float(p.alpha);
+    f.beta = float(p.beta);
+    f.eta2 = float(p.eta2);
+    f.xsphEps = float(p.xsphEps);
+    f.lj = {float(p.lj.D), p.lj.p1, p.lj.p2, float(p.lj.r0)};
+    for (int k = 0; k < D; ++k) f.g[k] = float(p.g[k]);
+    return f;
+}
+} // namespace
+
+template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
+    SPH_CUDA(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    SPH_CUDA(cudaMallocHost(&hostCtrl_, sizeof(Control)));
+    v_.prm = toFloat(s.params);
+    const double reach = std::max(s.params.kernel.radius, s.params.lj.r0);
+    const double skin = s.verletSkin * reach;
+    // Cells one reach plus one skin wide: pairs within reach now were within reach + skin at the last sort.
+    v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(), reach + skin);
+    numCells_ = int(v_.grid.numCells());
+    v_.step = {s.adjustTimeStep ? 1 : 0,
+               float(s.maxCo),
+               float(s.deltaT),
+               float(std::min(s.maxDeltaT, 1e30)),
+               float(s.minDeltaT),
+               float(s.rhoMinFactor * s.params.eos.rho0),
+               float(s.rhoMaxFactor * s.params.eos.rho0),
+               float(0.25 * skin * skin)};
+}
+
+template <int D> CudaEngine<D>::~CudaEngine() {
+    release();
+    if (hostCtrl_) cudaFreeHost(hostCtrl_);
+    if (stream_) cudaStreamDestroy(stream_);
+}
+
+template <int D> void CudaEngine<D>::release() {
+    if (graph_) cudaGraphExecDestroy(graph_);
+    graph_ = nullptr;
+    for (void* p : allocations_) cudaFree(p);
+    allocations_.clear();
+    for (void* p : {(void*)pinA_, (void*)pinB_, (void*)pinE_, (void*)pinSlot_})
+        if (p) cudaFreeHost(p);
+    pinA_ = pinB_ = nullptr;
+    pinE_ = nullptr;
+    pinSlot_ = nullptr;
+    deviceBytes_ = 0;
+}
+
+template <int D> void CudaEngine<D>::allocate(int n) {
+    release();
+    n_ = n;
+    const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
+    const std::size_t N = std::size_t(n), C = std::size_t(numCells_) + 1;
+    SPH_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, scanTempBytes_, (std::uint32_t*)nullptr,
+                                           (std::uint32_t*)nullptr, int(C)));
+    // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), xSort (16 B), and
+    // either the start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 120 B.
+    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 16 + 32) + 3 * C * 4 + scanTempBytes_ + sizeof(Control);
+    std::size_t freeB = 0, totalB = 0;
+    SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
+    if (need > freeB)
+        throw Error(fmt::format(fmt::runtime("the case needs {:.2f} GiB of GPU memory for {} particles ({:.0f} B each) but the "
+                                "card has {:.2f} GiB free of {:.2f} GiB"),
+                                need / 1073741824.0, n, double(need) / double(n), freeB / 1073741824.0,
+                                totalB / 1073741824.0));
+    auto alloc = [&](std::size_t bytes) {
+        void* p = nullptr;
+        SPH_CUDA(cudaMalloc(&p, bytes));
+        allocations_.push_back(p);
+        deviceBytes_ += bytes;
+        return p;
+    };
+    v_.n = n;
+    v_.A = (float4*)alloc(N * 16);
+    v_.B = (float4*)alloc(N * 16);
+    v_.e = (float*)alloc(N * 4);
+    v_.slot = (std::uint32_t*)alloc(N * 4);
+    v_.Ra = (float4*)alloc(N * 32);
+    v_.Rb = v_.Ra + N;
+    v_.xSort = (float4*)alloc(N * 16);
+    float4* extra = (float4*)alloc(N * 32);
+    v_.A0 = leapfrog ? nullptr : extra;
+    v_.V0 = leapfrog ? nullptr : extra + N;
+    v_.RaOld = leapfrog ? extra : nullptr;
+    v_.RbOld = leapfrog ? extra + N : nullptr;
+    v_.cellStart = (std::uint32_t*)alloc(C * 4);
+    v_.cellCount = (std::uint32_t*)alloc(C * 4);
+    v_.cellStartNew = (std::uint32_t*)alloc(C * 4);
+    scanTemp_ = alloc(std::max<std::size_t>(scanTempBytes_, 16));
+    v_.ctrl = (Control*)alloc(sizeof(Control));
+    SPH_CUDA(cudaMemset(v_.cellCount, 0, C * 4));
+    SPH_CUDA(cudaMallocHost(&pinA_, N * 16));
+    SPH_CUDA(cudaMallocHost(&pinB_, N * 16));
+    SPH_CUDA(cudaMallocHost(&pinE_, N * 4));
+    SPH_CUDA(cudaMallocHost(&pinSlot_, N * 4));
+}
+
+template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
+    if (ps.size() >= (1u << 31)) throw Error("the CUDA engine holds at most 2^31 particles");
+    host_ = ps;
+    v_.massFluid = v_.massBoundary = 0;
+    // One mass per particle kind (as DualSPHysics): saves a load per neighbour.
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        float& m = ps.kind[i] == ParticleKind::fluid ? v_.massFluid : v_.massBoundary;
+        if (m == 0) m = float(ps.m[i]);
+        else if (std::abs(m - ps.m[i]) > 1e-6 * std::abs(ps.m[i]))
+            throw Error("the CUDA engine needs one mass per particle kind; particle " + std::to_string(ps.id[i]) +
+                        " differs");
+    }
+    allocate(int(ps.size()));
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        float p = taitPressure(v_.prm.eos, float(ps.rho[i]));
+        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+        for (int k = 0; k < D; ++k) {
+            x[k] = float(ps.x[k][i]);
+            u[k] = float(ps.v[k][i]);
+        }
+        pinA_[i] = make_float4(x[0], x[1], x[2], float(ps.rho[i]));
+        pinB_[i] = make_float4(u[0], u[1], u[2], p);
+        pinE_[i] = float(ps.e[i]);
+        pinSlot_[i] = std::uint32_t(i) | (ps.kind[i] == ParticleKind::boundary ? kBoundaryBit : 0u);
+    }
+    const std::size_t N = ps.size();
+    SPH_CUDA(cudaMemcpyAsync(v_.A, pinA_, N * 16, cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(v_.xSort, pinA_, N * 16, cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(v_.B, pinB_, N * 16, cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(v_.e, pinE_, N * 4, cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(v_.slot, pinSlot_, N * 4, cudaMemcpyHostToDevice, stream_));
+    Control c{};
+    c.t = ts.time;
+    c.step = ts.step;
+    c.needSort = 1;
+    c.dtMinBits = 0x7f7fffffu; // FLT_MAX
+    *hostCtrl_ = c;
+    SPH_CUDA(cudaMemcpyAsync(v_.ctrl, hostCtrl_, sizeof(Control), cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaStreamSynchronize(stream_));
+    hostStep_ = ts.step;
+    lastDt_ = ts.deltaT > 0 ? ts.deltaT : s_.deltaT;
+    buildGraph();
+}
+
+template <int D> void CudaEngine<D>::enqueueSort() {
+    const int n = n_, C = numCells_;
+    char* scratch = (char*)v_.Ra; // rates are dead at the start of a step: reuse them as sort scratch
+    auto* cellOf = (std::uint32_t*)scratch;
+    auto* rank = cellOf + n;
+    auto* perm = rank + n;
+    auto* tmp1 = perm + n;
+    auto* tmp4 = (float4*)(scratch + 16 * std::size_t(n));
+    kSortAssign<D><<<blocks(n), kBlock, 0, stream_>>>(v_, cellOf, rank);
+    SPH_CUDA(cub::DeviceScan::ExclusiveSum(scanTemp_, scanTempBytes_, v_.cellCount, v_.cellStartNew, C + 1, stream_));
+    kSortScatter<D><<<blocks(std::max(n, C + 1)), kBlock, 0, stream_>>>(v_, cellOf, rank, perm, C);
+    kSortWithinCells<D><<<blocks(C), kBlock, 0, stream_>>>(v_, perm, C);
+    auto permute4 = [&](float4* a, float4* also) {
+        kGather<float4><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp4);
+        kCopyBack<float4><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmp4, a, also);
+    };
+    auto permute1 = [&](std::uint32_t* a) {
+        kGather<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp1);
+        kCopyBack<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmp1, a, nullptr);
+    };
+    permute4(v_.A, v_.xSort);
+    permute4(v_.B, nullptr);
+    permute1((std::uint32_t*)v_.e);
+    permute1(v_.slot);
+    if (v_.RaOld) {
+        permute4(v_.RaOld, nullptr);
+        permute4(v_.RbOld, nullptr);
+    }
+    SPH_CUDA_LAUNCH("cell sort");
+}
+
+template <int D> void CudaEngine<D>::enqueueStep() {
+    const int g = blocks(n_);
+    enqueueSort();
+    if (s_.integrator == IntegratorType::predictorCorrector) {
+        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0);
+        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
+        kPredictPC<D><<<g, kBlock, 0, stream_>>>(v_);
+        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 0, 0);
+        kCorrectPC<D><<<g, kBlock, 0, stream_>>>(v_);
+    } else {
+        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
+        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
+        kDriftLeapfrog<D><<<g, kBlock, 0, stream_>>>(v_);
+        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
+        kCorrectLeapfrog<D><<<g, kBlock, 0, stream_>>>(v_);
+    }
+    SPH_CUDA_LAUNCH("step kernels");
+}
+
+template <int D> void CudaEngine<D>::buildGraph() {
+    cudaGraph_t graph;
+    SPH_CUDA(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+    for (int k = 0; k < stepsPerGraph_; ++k) enqueueStep();
+    SPH_CUDA(cudaStreamEndCapture(stream_, &graph));
+    SPH_CUDA(cudaGraphInstantiate(&graph_, graph, 0));
+    SPH_CUDA(cudaGraphDestroy(graph));
+}
+
+__global__ void kBeginAdvance(Control* c, double tTarget, int maxSteps) {
+    c->tTarget = tTarget;
+    c->maxSteps = maxSteps;
+    c->stepsThisCall = 0;
+    c->done = 0;
+}
+
+template <int D> Control CudaEngine<D>::readControl() {
+    SPH_CUDA(cudaMemcpyAsync(hostCtrl_, v_.ctrl, sizeof(Control), cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaStreamSynchronize(stream_));
+    return *hostCtrl_;
+}
+
+template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSteps) {
+    AdvanceResult res;
+    int limit = int(std::min<long>(maxSteps, 1 << 30));
+    kBeginAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit);
+    SPH_CUDA_LAUNCH("begin advance");
+    Control c = readControl();
+    long long startStep = c.step;
+    while (!c.done && !c.fault) {
+        // Launch about as many graphs as the remaining time needs at the last step size, then check once.
+        double est = lastDt_ > 0 ? (tTarget - c.t) / lastDt_ : 1.0;
+        long want = std::clamp<long>(long(est * 1.05) + 1, 1, limit - c.stepsThisCall + 1);
+        int launches = int(std::clamp<long>((want + stepsPerGraph_ - 1) / stepsPerGraph_, 1, 400));
+        for (int k = 0; k < launches; ++k) SPH_CUDA(cudaGraphLaunch(graph_, stream_));
+        c = readControl();
+        hostStep_ = c.step;
+        if (c.stepsThisCall > 0) lastDt_ = std::max(1e-30, double(c.dt));
+    }
+    res.steps = long(c.step - startStep);
+    if (c.fault) {
+        res.fault = true;
+        std::size_t slot = std::size_t(c.faultSlot);
+        const char* what = c.fault == kFaultNonFinite ? "non-finite value"
+                           : c.fault == kFaultDensity ? "density out of band"
+                                                      : "time step below the floor";
+        if (c.fault == kFaultDeltaT)
+            res.faultMessage = fmt::format(fmt::runtime("{}: {:.3g} s < {:.3g} s"), what, c.faultValue, s_.minDeltaT);
+        else
+            res.faultMessage = fmt::format(fmt::runtime("{} at particle id {} (rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])"), what,
+                                           host_.id[slot], c.faultValue, v_.step.rhoMin, v_.step.rhoMax);
+    }
+    return res;
+}
+
+template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts) {
+    const std::size_t N = std::size_t(n_);
+    SPH_CUDA(cudaMemcpyAsync(pinA_, v_.A, N * 16, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaMemcpyAsync(pinB_, v_.B, N * 16, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaMemcpyAsync(pinE_, v_.e, N * 4, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaMemcpyAsync(pinSlot_, v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
+    Control c = readControl();
+    for (std::size_t k = 0; k < N; ++k) {
+        std::size_t i = pinSlot_[k] & ~kBoundaryBit;
+        const float4 a = pinA_[k], b = pinB_[k];
+        const float xa[3] = {a.x, a.y, a.z}, va[3] = {b.x, b.y, b.z};
+        for (int d = 0; d < D; ++d) {
+            host_.x[d][i] = xa[d];
+            host_.v[d][i] = va[d];
+        }
+        host_.rho[i] = a.w;
+        host_.e[i] = pinE_[k];
+    }
+    ps = host_;
+    ts.time = c.t;
+    ts.step = c.step;
+    ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
+}
+
+template <int D> Diagnostics CudaEngine<D>::diagnostics() {
+    ParticleSet<D> ps;
+    TimeState ts;
+    getState(ps, ts);
+    return computeDiagnostics(ps, s_.params.g);
+}
+
+template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbourSets(double radius) {
+    hostCtrl_->needSort = 1;
+    // A sort outside any step: set the flag, run the sort path once, read the lists back.
+    int one = 1;
+    SPH_CUDA(cudaMemcpyAsync(&v_.ctrl->needSort, &one, sizeof(int), cudaMemcpyHostToDevice, stream_));
+    int zero = 0;
+    SPH_CUDA(cudaMemcpyAsync(&v_.ctrl->done, &zero, sizeof(int), cudaMemcpyHostToDevice, stream_));
+    enqueueSort();
+    SPH_CUDA(cudaStreamSynchronize(stream_));
+    const std::size_t N = std::size_t(n_);
+    std::vector<std::uint32_t> count(N), offsets(N + 1, 0);
+    std::uint32_t *dCount = nullptr, *dOff = nullptr, *dOut = nullptr;
+    SPH_CUDA(cudaMalloc(&dCount, N * 4));
+    kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), dCount, nullptr, nullptr);
+    SPH_CUDA(cudaMemcpy(count.data(), dCount, N * 4, cudaMemcpyDeviceToHost));
+    for (std::size_t k = 0; k < N; ++k) offsets[k + 1] = offsets[k] + count[k];
+    SPH_CUDA(cudaMalloc(&dOff, N * 4));
+    SPH_CUDA(cudaMalloc(&dOut, std::max<std::size_t>(offsets[N], 1) * 4));
+    SPH_CUDA(cudaMemcpy(dOff, offsets.data(), N * 4, cudaMemcpyHostToDevice));
+    kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), nullptr, dOff, dOut);
+    std::vector<std::uint32_t> flat(offsets[N]), slots(N);
+    SPH_CUDA(cudaMemcpy(flat.data(), dOut, flat.size() * 4, cudaMemcpyDeviceToHost));
+    SPH_CUDA(cudaMemcpy(slots.data(), v_.slot, N * 4, cudaMemcpyDeviceToHost));
+    cudaFree(dCount);
+    cudaFree(dOff);
+    cudaFree(dOut);
+    std::vector<std::vector<std::uint32_t>> sets(N);
+    for (std::size_t k = 0; k < N; ++k) {
+        auto& s = sets[slots[k] & ~kBoundaryBit];
+        s.assign(flat.begin() + offsets[k], flat.begin() + offsets[k + 1]);
+        std::sort(s.begin(), s.end());
+    }
+    return sets;
+}
+
+template class CudaEngine<2>;
+template class CudaEngine<3>;
+
+} // namespace sph::cuda

@@ -1,0 +1,55 @@
+#pragma once
+// The CUDA engine: float state in cell-sorted structure-of-arrays on the device, a counting sort re-run only
+// when the Verlet skin is used up, the time step reduced and consumed on the device, and the steps between two
+// host checks captured as one CUDA graph.
+#include "engines/Engine.hpp"
+#include "engines/cuda/DeviceView.cuh"
+#include <cuda_runtime.h>
+#include <vector>
+
+namespace sph::cuda {
+
+template <int D> class CudaEngine final : public Engine<D> {
+  public:
+    explicit CudaEngine(const EngineSettings<D>& s);
+    ~CudaEngine() override;
+    std::string name() const override { return "cuda"; }
+    void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
+    void getState(ParticleSet<D>& ps, TimeState& ts) override;
+    AdvanceResult advance(double tTarget, long maxSteps) override;
+    Diagnostics diagnostics() override;
+    double bytesPerParticle() const override { return n_ ? double(deviceBytes_) / double(n_) : 0.0; }
+
+    // Test hook: the neighbours within radius of every particle (as setState indices), found by the device's
+    // cell traversal after a sort.
+    std::vector<std::vector<std::uint32_t>> neighbourSets(double radius);
+
+  private:
+    void release();
+    void allocate(int n);
+    void enqueueSort();
+    void enqueueStep();
+    void buildGraph();
+    Control readControl();
+
+    EngineSettings<D> s_;
+    DeviceView<D> v_{};
+    int n_ = 0;
+    int numCells_ = 0;
+    std::size_t deviceBytes_ = 0;
+    long long hostStep_ = -1;
+    cudaStream_t stream_ = nullptr;
+    cudaGraphExec_t graph_ = nullptr;
+    int stepsPerGraph_ = 25;
+    void* scanTemp_ = nullptr;
+    std::size_t scanTempBytes_ = 0;
+    std::vector<void*> allocations_;
+    Control* hostCtrl_ = nullptr; // pinned
+    ParticleSet<D> host_;         // the set given to setState: masses, kinds, ids and the output buffers
+    float4 *pinA_ = nullptr, *pinB_ = nullptr;
+    float* pinE_ = nullptr;
+    std::uint32_t* pinSlot_ = nullptr;
+    double lastDt_ = 0;
+};
+
+} // namespace sph::cuda

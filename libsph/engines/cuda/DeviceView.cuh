@@ -1,0 +1,62 @@
+#pragma once
+// The device-side view of the CUDA engine's arrays, passed by value to every kernel (one struct instead of
+// long pointer lists). Arrays are in cell-sorted order; `slot` maps each entry back to the particle's index in
+// the host set given to setState, with bit 31 marking boundary particles.
+#include "neighbours/CellGrid.hpp"
+#include "physics/SphParams.hpp"
+#include <cstdint>
+
+namespace sph::cuda {
+
+constexpr std::uint32_t kBoundaryBit = 0x80000000u;
+
+// Scalars the step loop reads and writes on the device, so no step needs the host.
+struct Control {
+    double t;            // s, current time
+    double tTarget;      // s, the advance() target
+    float dt;            // s, step being taken
+    int done;            // 1 once tTarget or maxSteps is reached: every later kernel returns at once
+    int needSort;        // 1 when some particle moved more than half the skin since the last sort
+    int ratesValid;      // leapfrog: the stored rates belong to the current state
+    int fault;           // 0, or a FaultCode
+    int faultSlot;       // the offending particle's slot
+    float faultValue;
+    unsigned dtMinBits;  // min over particles of the stable step, as float bits (positive floats order as uints)
+    long long step;      // steps since the start of the run
+    int stepsThisCall;
+    int maxSteps;
+};
+
+enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, kFaultDeltaT = 3 };
+
+struct StepSettings {
+    int adjustTimeStep;
+    float maxCo, fixedDt, maxDeltaT, minDeltaT;
+    float rhoMin, rhoMax;  // kg/m^3, the density band
+    float skinHalf2;       // (skin/2)^2: re-sort when a particle moved farther than this since the last sort
+};
+
+template <int D> struct DeviceView {
+    int n;
+    float4* A;       // x, y, z, rho
+    float4* B;       // vx, vy, vz, p
+    float* e;        // specific internal energy
+    std::uint32_t* slot;
+    float4* Ra;      // rates: dv/dt (xyz), drho/dt
+    float4* Rb;      // rates: XSPH correction (xyz), de/dt
+    float4* RaOld;   // leapfrog: rates at the start of the step
+    float4* RbOld;
+    float4* A0;      // predictor-corrector: x, rho at the start of the step
+    float4* V0;      // predictor-corrector: v, e at the start of the step
+    float4* xSort;   // positions at the last sort, for the skin test
+    std::uint32_t* cellStart; // numCells + 1 entries
+    std::uint32_t* cellCount;
+    std::uint32_t* cellStartNew;
+    CellGrid<D, float> grid;
+    float massFluid, massBoundary;
+    SphParams<D, float> prm;
+    StepSettings step;
+    Control* ctrl;
+};
+
+} // namespace sph::cuda

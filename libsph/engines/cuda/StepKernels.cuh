@@ -1,0 +1,182 @@
+#pragma once
+// The CUDA engine's per-step kernels: thin loops that call the shared SPH_HD physics (FluidPair,
+// BoundaryForce, Integrators). Every kernel returns at once when the device-side Control says the advance is
+// done or faulted, so a captured graph of many steps needs no host decision between steps.
+#include "engines/cuda/DeviceView.cuh"
+#include "physics/Integrators.hpp"
+#include "physics/NeighbourContribution.hpp"
+#include <cfloat>
+
+namespace sph::cuda {
+
+template <int D> __device__ __forceinline__ Vec<D, float> xyz(float4 a) {
+    Vec<D, float> r;
+    r[0] = a.x;
+    r[1] = a.y;
+    if constexpr (D == 3) r[2] = a.z;
+    return r;
+}
+template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, float w) {
+    return make_float4(v[0], v[1], D == 3 ? v[2] : 0.f, w);
+}
+
+__device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault; }
+
+// Visits every particle in the 3^D cells around x. Cells are numbered x-fastest, so the three cells of a row
+// are one contiguous range of the sorted arrays: 3 ranges in 2D, 9 in 3D.
+template <int D, class F>
+__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
+                                                 const Vec<D, float>& x, F&& f) {
+    int c[D];
+    for (int k = 0; k < D; ++k) c[k] = g.coord(x[k], k);
+    const int x0 = max(c[0] - 1, 0), x1 = min(c[0] + 1, g.dims[0] - 1);
+    const int y0 = max(c[1] - 1, 0), y1 = min(c[1] + 1, g.dims[1] - 1);
+    int z0 = 0, z1 = 0;
+    if constexpr (D == 3) {
+        z0 = max(c[2] - 1, 0);
+        z1 = min(c[2] + 1, g.dims[2] - 1);
+    }
+    for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+            int row = (z * g.dims[1] + y) * g.dims[0];
+            std::uint32_t end = cellStart[row + x1 + 1];
+            for (std::uint32_t j = cellStart[row + x0]; j < end; ++j) f(j);
+        }
+}
+
+template <int D> __device__ __forceinline__ ParticleRates<D, float> loadRates(float4 a, float4 b) {
+    ParticleRates<D, float> r;
+    r.dvdt = xyz<D>(a);
+    r.drhodt = a.w;
+    r.xsph = xyz<D>(b);
+    r.dedt = b.w;
+    r.maxMu = 0.f;
+    return r;
+}
+
+// Rates of every fluid particle; with reduceDt the block's smallest stable step goes to ctrl->dtMinBits.
+template <int D>
+__global__ void kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
+    const Control* ctrl = v.ctrl;
+    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
+    const int i = blockIdx.x * blockDim.x + threadIdx.x;
+    float dtLocal = FLT_MAX;
+    if (i < v.n && !(v.slot[i] & kBoundaryBit)) {
+        const auto& prm = v.prm;
+        const float4 a = v.A[i], b = v.B[i];
+        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, taitSoundSpeed(prm.eos, a.w), v.massFluid};
+        ParticleRates<D, float> r = ParticleRates<D, float>::zero();
+        const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
+        forEachCandidate<D>(v.grid, v.cellStart, si.x, [&](std::uint32_t j) {
+            const float4 aj = __ldg(&v.A[j]);
+            Vec<D, float> xj = xyz<D>(aj);
+            if (norm2(si.x - xj) >= reach2) return;
+            const float4 bj = __ldg(&v.B[j]);
+            const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
+            FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, taitSoundSpeed(prm.eos, aj.w),
+                                    boundary ? v.massBoundary : v.massFluid};
+            accumulateNeighbour(prm, si, sj, boundary, r);
+        });
+        finishRates(prm, r);
+        Ra[i] = pack<D>(r.dvdt, r.drhodt);
+        Rb[i] = pack<D>(r.xsph, r.dedt);
+        dtLocal = particleStableDt(prm, si.c, r.dvdt, r.maxMu);
+    }
+    if (!reduceDt) return;
+    for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
+    if ((threadIdx.x & 31) == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
+}
+
+// One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
+// and stops the advance when the target or the step limit is reached.
+__global__ void kComputeDt(Control* c, StepSettings s) {
+    if (halted(c)) return;
+    const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
+    if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps) {
+        c->done = 1;
+        return;
+    }
+    float dtMin = __uint_as_float(c->dtMinBits);
+    c->dtMinBits = __float_as_uint(FLT_MAX);
+    float dt = s.adjustTimeStep ? fminf(s.maxCo * dtMin, s.maxDeltaT) : s.fixedDt;
+    if (!(dt >= s.minDeltaT)) {
+        c->fault = kFaultDeltaT;
+        c->faultValue = dt;
+        return;
+    }
+    double remaining = c->tTarget - c->t;
+    if (double(dt) > remaining || remaining - double(dt) < 0.01 * double(dt)) {
+        c->dt = float(remaining);
+        c->t = c->tTarget;
+    } else {
+        c->dt = dt;
+        c->t += double(dt);
+    }
+    c->step += 1;
+    c->stepsThisCall += 1;
+    c->ratesValid = 1;
+    c->needSort = 0;
+}
+
+template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const DeviceView<D>& v, int i) {
+    float4 a = v.A[i], b = v.B[i];
+    return {xyz<D>(a), xyz<D>(b), a.w, v.e[i]};
+}
+
+// Stores the state, the pressure that goes with it, and flags a fault or a needed re-sort.
+template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
+                                                            bool finalOfStep) {
+    v.A[i] = pack<D>(s.x, s.rho);
+    v.B[i] = pack<D>(s.v, taitPressure(v.prm.eos, s.rho));
+    v.e[i] = s.e;
+    if (!finalOfStep) return;
+    bool finite = isfinite(s.rho) && isfinite(s.e);
+    for (int k = 0; k < D; ++k) finite = finite && isfinite(s.x[k]) && isfinite(s.v[k]);
+    int code = !finite ? kFaultNonFinite : (s.rho < v.step.rhoMin || s.rho > v.step.rhoMax) ? kFaultDensity : 0;
+    if (code && atomicCAS(&v.ctrl->fault, 0, code) == 0) {
+        v.ctrl->faultSlot = int(v.slot[i] & ~kBoundaryBit);
+        v.ctrl->faultValue = s.rho;
+    }
+    // Verlet-skin rule: the cell list stays valid while no particle moved more than half the skin.
+    if (norm2(s.x - xyz<D>(v.xSort[i])) > v.step.skinHalf2) v.ctrl->needSort = 1;
+}
+
+#define SPH_FLUID_THREAD                                                                                       \
+    if (halted(v.ctrl)) return;                                                                                \
+    const int i = blockIdx.x * blockDim.x + threadIdx.x;                                                       \
+    if (i >= v.n || (v.slot[i] & kBoundaryBit)) return;                                                        \
+    const float dt = v.ctrl->dt;
+
+template <int D> __global__ void kPredictPC(DeviceView<D> v) {
+    SPH_FLUID_THREAD
+    Kinematics<D, float> s0 = loadState(v, i);
+    v.A0[i] = v.A[i];
+    v.V0[i] = pack<D>(s0.v, s0.e);
+    storeState(v, i, pcPredict(s0, loadRates<D>(v.Ra[i], v.Rb[i]), dt), false);
+}
+
+template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
+    SPH_FLUID_THREAD
+    float4 a0 = v.A0[i], v0 = v.V0[i];
+    Kinematics<D, float> s0{xyz<D>(a0), xyz<D>(v0), a0.w, v0.w};
+    storeState(v, i, pcCorrect(s0, xyz<D>(v.B[i]), loadRates<D>(v.Ra[i], v.Rb[i]), dt), true);
+}
+
+template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
+    SPH_FLUID_THREAD
+    storeState(v, i, leapfrogDriftPredict(loadState(v, i), loadRates<D>(v.RaOld[i], v.RbOld[i]), dt), false);
+}
+
+template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
+    SPH_FLUID_THREAD
+    float4 ra = v.Ra[i], rb = v.Rb[i];
+    Kinematics<D, float> s =
+        leapfrogCorrect(loadState(v, i), loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
+    v.RaOld[i] = ra; // the rates at n+1 start the next step
+    v.RbOld[i] = rb;
+    storeState(v, i, s, true);
+}
+
+#undef SPH_FLUID_THREAD
+
+} // namespace sph::cuda

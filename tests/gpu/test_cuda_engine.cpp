@@ -1,0 +1,153 @@
+// The CUDA engine against the reference CPU engine. Every test skips, with the reason printed, where no CUDA
+// device is usable (a CPU-only build, or no GPU on the machine).
+#include "../common/CaseFixture.hpp"
+#include "core/Error.hpp"
+#include "engines/cpu/CpuEngine.hpp"
+#include <gtest/gtest.h>
+#include <random>
+#ifdef SPHFOAM_HAVE_CUDA
+#include "engines/cuda/CudaEngineFactory.hpp"
+#endif
+
+using namespace sph;
+
+namespace {
+
+#define SPH_REQUIRE_GPU()                                                                                      \
+    do {                                                                                                       \
+        std::string why;                                                                                       \
+        if (!cudaEngineAvailable(why)) GTEST_SKIP() << "no usable CUDA device: " << why;                       \
+    } while (0)
+
+template <int D> struct RunResult {
+    ParticleSet<D> ps;
+    TimeState ts;
+    Diagnostics dg;
+};
+
+template <int D> RunResult<D> runSteps(EngineChoice which, const test::LoadedCase<D>& c, long steps) {
+    std::string log;
+    auto engine = makeEngine<D>(which, c.settings, log);
+    TimeState ts0;
+    ts0.deltaT = c.settings.deltaT;
+    engine->setState(c.particles, ts0);
+    AdvanceResult r = engine->advance(1e9, steps);
+    EXPECT_FALSE(r.fault) << r.faultMessage;
+    EXPECT_EQ(r.steps, steps);
+    RunResult<D> out;
+    engine->getState(out.ps, out.ts);
+    out.dg = engine->diagnostics();
+    return out;
+}
+
+template <int D> void expectAgreement(const test::LoadedCase<D>& c, long steps) {
+    RunResult<D> cpu = runSteps<D>(EngineChoice::cpu, c, steps);
+    RunResult<D> gpu = runSteps<D>(EngineChoice::cuda, c, steps);
+    double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
+    double eRel = std::abs(cpu.dg.totalEnergy() - gpu.dg.totalEnergy()) / std::abs(cpu.dg.totalEnergy());
+    std::printf("[agreement %dD] %ld steps: t_cpu = %.9g s, t_gpu = %.9g s, RMS dx-relative position difference "
+                "= %.3e, energy rel diff = %.3e\n",
+                D, steps, cpu.ts.time, gpu.ts.time, rms, eRel);
+    EXPECT_LT(rms, 1e-3);
+    EXPECT_EQ(cpu.dg.fluidMass, gpu.dg.fluidMass); // mass is carried, never integrated: identical
+    EXPECT_LT(eRel, 1e-4);
+    EXPECT_NEAR(cpu.ts.time, gpu.ts.time, 1e-6 * cpu.ts.time);
+}
+
+} // namespace
+
+TEST(CudaEngine, AgreesWithCpuOnDamBreakObstacle250Steps) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
+    expectAgreement(c, 250);
+}
+
+TEST(CudaEngine, AgreesWithCpuOnDamBreakObstacleLeapfrog) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
+    c.settings.integrator = IntegratorType::leapfrog;
+    expectAgreement(c, 250);
+}
+
+TEST(CudaEngine, AgreesWithCpuIn3D) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
+    expectAgreement(c, 100);
+}
+
+#ifdef SPHFOAM_HAVE_CUDA
+template <int D> void compareNeighbourSets(unsigned seed, std::size_t n) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    ParticleSet<D> ps;
+    ps.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < D; ++k) {
+            ps.x[k][i] = u(rng);
+            ps.v[k][i] = 0;
+        }
+        // Some points exactly on cell edges (multiples of the cell size 0.125): the clamped binning must keep them.
+        if (i % 7 == 0) ps.x[0][i] = 0.125 * double(i % 8);
+        ps.rho[i] = 1000;
+        ps.e[i] = 0;
+        ps.m[i] = 1;
+        ps.kind[i] = ParticleKind::fluid;
+        ps.id[i] = std::int64_t(i);
+    }
+    EngineSettings<D> s;
+    s.params.kernel = makeKernelParams<D, double>(KernelType::wendlandC2, 0.05);
+    s.params.lj.r0 = 0.01;
+    s.params.eos = {1000, 1e5, 7, 10};
+    s.verletSkin = 0.25; // cell = 0.125
+    s.meta.domainMin = {0, 0, 0};
+    s.meta.domainMax = {1, 1, 1};
+    const double radius = 0.1;
+    auto gpu = cudaNeighbourSets<D>(s, ps, radius);
+    std::array<const double*, D> x;
+    for (int k = 0; k < D; ++k) x[k] = ps.x[k].data();
+    NeighbourList<D> ref;
+    ref.buildAllPairs(x, n, radius);
+    std::size_t mismatched = 0, ambiguous = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::vector<std::uint32_t> want(ref.begin(i), ref.end(i));
+        if (want == gpu[i]) continue;
+        // The GPU compares float distances: only pairs within float rounding of the radius may differ.
+        std::vector<std::uint32_t> diff;
+        std::set_symmetric_difference(want.begin(), want.end(), gpu[i].begin(), gpu[i].end(), std::back_inserter(diff));
+        for (auto j : diff) {
+            double r2 = 0;
+            for (int k = 0; k < D; ++k) r2 += (ps.x[k][i] - ps.x[k][j]) * (ps.x[k][i] - ps.x[k][j]);
+            if (std::abs(std::sqrt(r2) - radius) < 1e-6) ++ambiguous;
+            else ++mismatched;
+        }
+    }
+    EXPECT_EQ(mismatched, 0u);
+    EXPECT_LT(ambiguous, n / 100 + 1);
+}
+
+TEST(CudaNeighbours, MatchBruteForce2D) {
+    SPH_REQUIRE_GPU();
+    compareNeighbourSets<2>(1, 4000);
+    compareNeighbourSets<2>(2, 20000);
+}
+TEST(CudaNeighbours, MatchBruteForce3D) {
+    SPH_REQUIRE_GPU();
+    compareNeighbourSets<3>(3, 8000);
+}
+#endif
+
+TEST(CudaEngine, EngineCudaWithoutDeviceIsAClearError) {
+    std::string why;
+    if (cudaEngineAvailable(why)) GTEST_SKIP() << "a CUDA device is present; this test checks the no-device path";
+    auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
+    std::string log;
+    try {
+        makeEngine<2>(EngineChoice::cuda, c.settings, log);
+        FAIL() << "engine cuda without a device must throw";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("engine cuda requested"), std::string::npos) << e.what();
+    }
+    auto eng = makeEngine<2>(EngineChoice::automatic, c.settings, log);
+    EXPECT_EQ(eng->name(), "cpu");
+    EXPECT_NE(log.find("falling back to the CPU engine"), std::string::npos);
+}
