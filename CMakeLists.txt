@@ -41,6 +41,9 @@ endif()
 # The commit goes into the solver banner.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE SPHFOAM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SPHFOAM_GIT_COMMIT AND DEFINED ENV{SPHFOAM_COMMIT})
+  set(SPHFOAM_GIT_COMMIT $ENV{SPHFOAM_COMMIT}) # a copy of the tree without .git (the GPU machine)
+endif()
 if(NOT SPHFOAM_GIT_COMMIT)
   set(SPHFOAM_GIT_COMMIT unknown)
 endif()

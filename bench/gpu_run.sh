@@ -14,7 +14,7 @@ nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.max.sm 
 if has build; then
   log build
   cmake -S . -B $B -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUTDIR/configure.log" 2>&1 || { tail -30 "$OUTDIR/configure.log"; exit 1; }
-  cmake --build $B -j16 > "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; exit 1; }
+  cmake --build $B -j16 --target sph sphFoam sphSeed sphBenchmark sphGpuTests > "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; exit 1; }
   echo "sm_90 check:"; cuobjdump --list-elf $B/libsph/libsph.so | head -3; cuobjdump --list-ptx $B/libsph/libsph.so | head -2
 fi
 if has tests; then
@@ -39,6 +39,14 @@ fi
 if has scale3d; then
   log scale3d
   $B/applications/sphBenchmark -mode scaling -dim 3 -seconds 1.0 2>&1 | tee "$OUTDIR/bench-3d.log"
+fi
+if has profile; then
+  log profile
+  M="--metrics gpu__time_duration.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__throughput.avg.pct_of_peak_sustained_elapsed,l1tex__throughput.avg.pct_of_peak_sustained_elapsed,dram__bytes.sum"
+  ncu $M --launch-skip 300 --launch-count 14 $B/applications/sphBenchmark -mode seed 2>&1 | grep -E "^  [a-zA-Z_]|k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-seed.txt"
+  ncu $M --kernel-name regex:'kForce|kDrift|kCorrect' --launch-skip 30 --launch-count 6 $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.000625 -seconds 0.1 2>&1 | grep -E "k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-2d.txt"
+  ncu $M --kernel-name regex:'kForce|kDrift|kCorrect' --launch-skip 30 --launch-count 6 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.1 2>&1 | grep -E "k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-3d.txt"
+  cat "$OUTDIR"/ncu-*.txt | cut -c1-150
 fi
 if has big; then
   log big

@@ -51,7 +51,8 @@ template <int D> void expectAgreement(const test::LoadedCase<D>& c, long steps) 
     EXPECT_LT(rms, 1e-3);
     EXPECT_EQ(cpu.dg.fluidMass, gpu.dg.fluidMass); // mass is carried, never integrated: identical
     EXPECT_LT(eRel, 1e-4);
-    EXPECT_NEAR(cpu.ts.time, gpu.ts.time, 1e-6 * cpu.ts.time);
+    // The GPU computes dt in float from float rates, so the step sequences differ in the 5th-6th digit.
+    EXPECT_NEAR(cpu.ts.time, gpu.ts.time, 1e-4 * cpu.ts.time);
 }
 
 } // namespace

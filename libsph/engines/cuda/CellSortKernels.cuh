@@ -1,8 +1,8 @@
 #pragma once
 // Sorting particles by cell on the device (a counting sort: count, scan, scatter), then reordering every
 // per-particle array with the same permutation so neighbour reads of one cell row are contiguous.
-// All kernels return at once unless ctrl->needSort is set, so the sort can sit in every captured step and
-// costs only empty launches between re-sorts. Within a cell, particles are ordered by slot, which makes the
+// All kernels return at once unless ctrl->needSort is set. The sort opens every captured graph; a step that
+// uses up the skin sets needSort, which halts the graph's remaining steps until the next graph sorts. Within a cell, particles are ordered by slot, which makes the
 // order - and so every summation order - independent of atomic timing: runs are reproducible.
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/StepKernels.cuh"
@@ -49,6 +49,10 @@ __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCe
         }
         perm[m] = p;
     }
+}
+
+__global__ void kSortDone(Control* c) {
+    if (!c->done && !c->fault) c->needSort = 0;
 }
 
 template <class T>

@@ -155,6 +155,13 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     SPH_CUDA(cudaStreamSynchronize(stream_));
     hostStep_ = ts.step;
     lastDt_ = ts.deltaT > 0 ? ts.deltaT : s_.deltaT;
+    // Enough threads to keep every SM busy: one per particle for large cases, up to a warp per particle for small.
+    int dev = 0, sms = 132;
+    SPH_CUDA(cudaGetDevice(&dev));
+    SPH_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
+    long long wanted = (long long)sms * 2048;
+    threadsPerParticle_ = 1;
+    while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted) threadsPerParticle_ *= 2;
     buildGraph();
 }
 
@@ -186,31 +193,45 @@ template <int D> void CudaEngine<D>::enqueueSort() {
         permute4(v_.RaOld, nullptr);
         permute4(v_.RbOld, nullptr);
     }
+    kSortDone<<<1, 1, 0, stream_>>>(v_.ctrl);
     SPH_CUDA_LAUNCH("cell sort");
 }
 
-template <int D> void CudaEngine<D>::enqueueStep() {
-    const int g = blocks(n_);
-    enqueueSort();
+template <int D>
+template <int TPP>
+void CudaEngine<D>::enqueueStepWith() {
+    const int g = blocks((long long)n_ * TPP);
     if (s_.integrator == IntegratorType::predictorCorrector) {
-        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0);
+        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0);
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
-        kPredictPC<D><<<g, kBlock, 0, stream_>>>(v_);
-        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 0, 0);
-        kCorrectPC<D><<<g, kBlock, 0, stream_>>>(v_);
+        kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 0, 0);
+        kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
     } else {
-        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
+        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
-        kDriftLeapfrog<D><<<g, kBlock, 0, stream_>>>(v_);
-        kForce<D><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
-        kCorrectLeapfrog<D><<<g, kBlock, 0, stream_>>>(v_);
+        kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
+        kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
     }
     SPH_CUDA_LAUNCH("step kernels");
+}
+
+template <int D> void CudaEngine<D>::enqueueStep() {
+    switch (threadsPerParticle_) {
+    case 1: enqueueStepWith<1>(); break;
+    case 2: enqueueStepWith<2>(); break;
+    case 4: enqueueStepWith<4>(); break;
+    case 8: enqueueStepWith<8>(); break;
+    case 16: enqueueStepWith<16>(); break;
+    default: enqueueStepWith<32>(); break;
+    }
 }
 
 template <int D> void CudaEngine<D>::buildGraph() {
     cudaGraph_t graph;
     SPH_CUDA(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+    enqueueSort();
     for (int k = 0; k < stepsPerGraph_; ++k) enqueueStep();
     SPH_CUDA(cudaStreamEndCapture(stream_, &graph));
     SPH_CUDA(cudaGraphInstantiate(&graph_, graph, 0));
@@ -295,7 +316,6 @@ template <int D> Diagnostics CudaEngine<D>::diagnostics() {
 }
 
 template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbourSets(double radius) {
-    hostCtrl_->needSort = 1;
     // A sort outside any step: set the flag, run the sort path once, read the lists back.
     int one = 1;
     SPH_CUDA(cudaMemcpyAsync(&v_.ctrl->needSort, &one, sizeof(int), cudaMemcpyHostToDevice, stream_));
@@ -304,19 +324,23 @@ template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbou
     enqueueSort();
     SPH_CUDA(cudaStreamSynchronize(stream_));
     const std::size_t N = std::size_t(n_);
+    auto copy = [&](void* dst, const void* src, std::size_t bytes, cudaMemcpyKind kind) {
+        SPH_CUDA(cudaMemcpyAsync(dst, src, bytes, kind, stream_));
+        SPH_CUDA(cudaStreamSynchronize(stream_));
+    };
     std::vector<std::uint32_t> count(N), offsets(N + 1, 0);
     std::uint32_t *dCount = nullptr, *dOff = nullptr, *dOut = nullptr;
     SPH_CUDA(cudaMalloc(&dCount, N * 4));
     kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), dCount, nullptr, nullptr);
-    SPH_CUDA(cudaMemcpy(count.data(), dCount, N * 4, cudaMemcpyDeviceToHost));
+    copy(count.data(), dCount, N * 4, cudaMemcpyDeviceToHost);
     for (std::size_t k = 0; k < N; ++k) offsets[k + 1] = offsets[k] + count[k];
     SPH_CUDA(cudaMalloc(&dOff, N * 4));
     SPH_CUDA(cudaMalloc(&dOut, std::max<std::size_t>(offsets[N], 1) * 4));
-    SPH_CUDA(cudaMemcpy(dOff, offsets.data(), N * 4, cudaMemcpyHostToDevice));
+    copy(dOff, offsets.data(), N * 4, cudaMemcpyHostToDevice);
     kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), nullptr, dOff, dOut);
     std::vector<std::uint32_t> flat(offsets[N]), slots(N);
-    SPH_CUDA(cudaMemcpy(flat.data(), dOut, flat.size() * 4, cudaMemcpyDeviceToHost));
-    SPH_CUDA(cudaMemcpy(slots.data(), v_.slot, N * 4, cudaMemcpyDeviceToHost));
+    copy(flat.data(), dOut, flat.size() * 4, cudaMemcpyDeviceToHost);
+    copy(slots.data(), v_.slot, N * 4, cudaMemcpyDeviceToHost);
     cudaFree(dCount);
     cudaFree(dOff);
     cudaFree(dOut);

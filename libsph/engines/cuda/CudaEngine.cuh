@@ -29,6 +29,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     void allocate(int n);
     void enqueueSort();
     void enqueueStep();
+    template <int TPP> void enqueueStepWith();
     void buildGraph();
     Control readControl();
 
@@ -41,6 +42,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     cudaStream_t stream_ = nullptr;
     cudaGraphExec_t graph_ = nullptr;
     int stepsPerGraph_ = 25;
+    int threadsPerParticle_ = 1;
     void* scanTemp_ = nullptr;
     std::size_t scanTempBytes_ = 0;
     std::vector<void*> allocations_;

@@ -20,7 +20,9 @@ template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, 
     return make_float4(v[0], v[1], D == 3 ? v[2] : 0.f, w);
 }
 
-__device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault; }
+// A step stops when the advance is done or faulted, and also when the skin is used up: the rest of the graph's
+// steps are skipped until the next graph launch, which starts with the sort.
+__device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault | c->needSort; }
 
 // Visits every particle in the 3^D cells around x. Cells are numbered x-fastest, so the three cells of a row
 // are one contiguous range of the sorted arrays: 3 ranges in 2D, 9 in 3D.
@@ -54,20 +56,39 @@ template <int D> __device__ __forceinline__ ParticleRates<D, float> loadRates(fl
     return r;
 }
 
-// Rates of every fluid particle; with reduceDt the block's smallest stable step goes to ctrl->dtMinBits.
-template <int D>
+// Sums a particle's rates over the TPP threads of its group (a power of two within one warp).
+template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRates<D, float>& r) {
+    for (int off = TPP / 2; off > 0; off >>= 1) {
+        for (int k = 0; k < D; ++k) {
+            r.dvdt[k] += __shfl_xor_sync(0xffffffffu, r.dvdt[k], off);
+            r.xsph[k] += __shfl_xor_sync(0xffffffffu, r.xsph[k], off);
+        }
+        r.drhodt += __shfl_xor_sync(0xffffffffu, r.drhodt, off);
+        r.dedt += __shfl_xor_sync(0xffffffffu, r.dedt, off);
+        r.maxMu = fmaxf(r.maxMu, __shfl_xor_sync(0xffffffffu, r.maxMu, off));
+    }
+}
+
+// Rates of every fluid particle, TPP threads per particle: one thread each when there are enough particles
+// to fill the GPU, up to a warp per particle for small cases so the candidates are shared out and the
+// machine is not left latency-bound. With reduceDt the smallest stable step goes to ctrl->dtMinBits.
+template <int D, int TPP>
 __global__ void kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
     const Control* ctrl = v.ctrl;
     if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
-    const int i = blockIdx.x * blockDim.x + threadIdx.x;
-    float dtLocal = FLT_MAX;
-    if (i < v.n && !(v.slot[i] & kBoundaryBit)) {
-        const auto& prm = v.prm;
+    const int t = blockIdx.x * blockDim.x + threadIdx.x;
+    const int i = t / TPP, lane = t % TPP;
+    const bool active = i < v.n && !(v.slot[i] & kBoundaryBit); // uniform within a group
+    const auto& prm = v.prm;
+    ParticleRates<D, float> r = ParticleRates<D, float>::zero();
+    FluidState<D, float> si;
+    if (active) {
         const float4 a = v.A[i], b = v.B[i];
-        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, taitSoundSpeed(prm.eos, a.w), v.massFluid};
-        ParticleRates<D, float> r = ParticleRates<D, float>::zero();
+        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, taitSoundSpeed(prm.eos, a.w), v.massFluid};
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
+        int k = 0;
         forEachCandidate<D>(v.grid, v.cellStart, si.x, [&](std::uint32_t j) {
+            if (TPP > 1 && (k++ % TPP) != lane) return;
             const float4 aj = __ldg(&v.A[j]);
             Vec<D, float> xj = xyz<D>(aj);
             if (norm2(si.x - xj) >= reach2) return;
@@ -77,6 +98,10 @@ __global__ void kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, in
                                     boundary ? v.massBoundary : v.massFluid};
             accumulateNeighbour(prm, si, sj, boundary, r);
         });
+    }
+    if (TPP > 1) groupReduce<TPP>(r);
+    float dtLocal = FLT_MAX;
+    if (active && lane == 0) {
         finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
@@ -115,7 +140,6 @@ __global__ void kComputeDt(Control* c, StepSettings s) {
     c->step += 1;
     c->stepsThisCall += 1;
     c->ratesValid = 1;
-    c->needSort = 0;
 }
 
 template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const DeviceView<D>& v, int i) {

@@ -1,0 +1,255 @@
+// The CPU reference engine: conservation of momentum and mass for an isolated fluid blob, energy bookkeeping,
+// determinism (run to run, across OpenMP thread counts, cell list against all pairs), landing on the target
+// time.
+#include "common/CaseFixture.hpp"
+#include "engines/cpu/CpuEngine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <omp.h>
+#include <random>
+#include <string>
+
+using namespace sph;
+
+namespace {
+
+constexpr double kRho0 = 1000;
+
+// A fluid-only blob on a lattice of n^D particles of spacing dx, at rest density, with a uniform drift plus a
+// random velocity perturbation (so the total momentum is non-zero and the pairs really interact).
+template <int D> ParticleSet<D> blob(int n, double dx, double perturbation, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double drift[3] = {0.3, -0.2, 0.1};
+    ParticleSet<D> ps;
+    const int nz = D == 3 ? n : 1;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const std::size_t p = ps.size();
+                ps.resize(p + 1);
+                const int idx[3] = {i, j, k};
+                for (int a = 0; a < D; ++a) {
+                    ps.x[a][p] = (idx[a] + 0.5) * dx + 0.05 * dx * u(rng);
+                    ps.v[a][p] = drift[a] + perturbation * u(rng);
+                }
+                ps.rho[p] = kRho0 * (1 + 0.002 * u(rng)); // small pressure noise as well
+                ps.e[p] = 0;
+                ps.m[p] = kRho0 * std::pow(dx, D);
+                ps.kind[p] = ParticleKind::fluid;
+                ps.id[p] = std::int64_t(p);
+            }
+    return ps;
+}
+
+template <int D> EngineSettings<D> blobSettings(int n, double dx, IntegratorType integrator, double xsph = 0.5) {
+    EngineSettings<D> s;
+    const double h = 1.3 * dx;
+    auto& p = s.params;
+    p.kernel = makeKernelParams<D, double>(KernelType::gaussian, h);
+    p.eos.rho0 = kRho0;
+    p.eos.gamma = 7;
+    p.eos.c0 = 20;
+    p.eos.B = kRho0 * p.eos.c0 * p.eos.c0 / p.eos.gamma;
+    p.alpha = 0.05;
+    p.beta = 0.1;
+    p.eta2 = 0.01 * h * h;
+    p.xsphEps = xsph;
+    p.lj = {5 * 9.81 * n * dx, 12, 4, dx};
+    p.g = Vec<D, double>::zero();
+    s.integrator = integrator;
+    s.adjustTimeStep = true;
+    s.maxCo = 0.2;
+    s.deltaT = 1e-4;
+    s.meta.dimension = D;
+    s.meta.dx = dx;
+    for (int a = 0; a < D; ++a) {
+        s.meta.domainMin[a] = -0.5 * n * dx;
+        s.meta.domainMax[a] = 1.5 * n * dx;
+    }
+    return s;
+}
+
+template <int D> double sumMassSpeed(const ParticleSet<D>& ps) {
+    double s = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        double v2 = 0;
+        for (int a = 0; a < D; ++a) v2 += ps.v[a][i] * ps.v[a][i];
+        s += ps.m[i] * std::sqrt(v2);
+    }
+    return s;
+}
+
+template <int D> bool bitIdentical(const ParticleSet<D>& a, const ParticleSet<D>& b, std::string& what) {
+    auto same = [](const auto& u, const auto& w) {
+        return u.size() == w.size() && std::memcmp(u.data(), w.data(), u.size() * sizeof(u[0])) == 0;
+    };
+    for (int k = 0; k < D; ++k) {
+        if (!same(a.x[k], b.x[k])) return what = "x" + std::to_string(k), false;
+        if (!same(a.v[k], b.v[k])) return what = "v" + std::to_string(k), false;
+    }
+    if (!same(a.rho, b.rho)) return what = "rho", false;
+    if (!same(a.e, b.e)) return what = "e", false;
+    if (!same(a.m, b.m)) return what = "m", false;
+    if (!same(a.kind, b.kind)) return what = "kind", false;
+    if (!same(a.id, b.id)) return what = "id", false;
+    return true;
+}
+
+template <int D> void checkMomentum(IntegratorType integrator, int n) {
+    const double dx = 0.05;
+    const auto ps0 = blob<D>(n, dx, 0.5, 17 + D);
+    CpuEngine<D> eng(blobSettings<D>(n, dx, integrator));
+    eng.setState(ps0, TimeState{});
+    const Diagnostics d0 = eng.diagnostics();
+    const double scale0 = sumMassSpeed(ps0);
+    ASSERT_GT(std::abs(d0.momentum[0]), 0.1 * scale0); // the drift makes the momentum non-trivial
+
+    const AdvanceResult res = eng.advance(1e9, 50);
+    ASSERT_FALSE(res.fault) << res.faultMessage;
+    ASSERT_EQ(res.steps, 50);
+    ParticleSet<D> ps;
+    TimeState ts;
+    eng.getState(ps, ts);
+    const Diagnostics d1 = eng.diagnostics();
+    const double scale = std::max(scale0, sumMassSpeed(ps));
+    double moved = 0, maxRhoDev = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        for (int a = 0; a < D; ++a) moved = std::max(moved, std::abs(ps.v[a][i] - ps0.v[a][i]));
+        maxRhoDev = std::max(maxRhoDev, std::abs(ps.rho[i] - ps0.rho[i]));
+    }
+    // the run must have done something for the conservation to mean anything
+    EXPECT_GT(moved, 1e-3);
+    EXPECT_GT(maxRhoDev, 1e-2);
+    for (int a = 0; a < D; ++a)
+        EXPECT_NEAR(d1.momentum[a], d0.momentum[a], 1e-12 * scale)
+            << "axis " << a << ", after " << ts.time << " s (relative drift "
+            << std::abs(d1.momentum[a] - d0.momentum[a]) / scale << ")";
+    // mass is carried, never changed
+    EXPECT_EQ(d1.fluidMass, d0.fluidMass);
+    EXPECT_EQ(ps.countKind(ParticleKind::fluid), ps0.size());
+}
+
+} // namespace
+
+TEST(CpuEngine, IsolatedBlobConservesMomentumPredictorCorrector2D) {
+    checkMomentum<2>(IntegratorType::predictorCorrector, 20);
+}
+TEST(CpuEngine, IsolatedBlobConservesMomentumLeapfrog2D) { checkMomentum<2>(IntegratorType::leapfrog, 20); }
+TEST(CpuEngine, IsolatedBlobConservesMomentumPredictorCorrector3D) {
+    checkMomentum<3>(IntegratorType::predictorCorrector, 8);
+}
+TEST(CpuEngine, IsolatedBlobConservesMomentumLeapfrog3D) { checkMomentum<3>(IntegratorType::leapfrog, 8); }
+
+// Without XSPH the semi-discrete equations conserve E = sum m (v^2/2 + e) exactly (the energy equation is the
+// work of the pair forces); the time integration leaves a drift of order dt^2. Bound it against the kinetic
+// energy exchanged.
+TEST(CpuEngine, IsolatedBlobEnergyBookkeeping) {
+    for (auto integ : {IntegratorType::predictorCorrector, IntegratorType::leapfrog}) {
+        const int n = 20;
+        const double dx = 0.05;
+        const auto ps0 = blob<2>(n, dx, 0.5, 3);
+        CpuEngine<2> eng(blobSettings<2>(n, dx, integ, 0.0));
+        eng.setState(ps0, TimeState{});
+        const Diagnostics d0 = eng.diagnostics();
+        ASSERT_FALSE(eng.advance(1e9, 50).fault);
+        const Diagnostics d1 = eng.diagnostics();
+        const double e0 = d0.kineticEnergy + d0.internalEnergy, e1 = d1.kineticEnergy + d1.internalEnergy;
+        const double exchanged = std::abs(d1.internalEnergy - d0.internalEnergy);
+        EXPECT_GT(exchanged, 1e-6 * d0.kineticEnergy); // work was done
+        EXPECT_LT(std::abs(e1 - e0), 1e-2 * exchanged + 1e-9 * d0.kineticEnergy)
+            << "integrator " << int(integ) << ": E0 = " << e0 << " E1 = " << e1 << " exchanged " << exchanged;
+    }
+}
+
+// Two runs of the seeded dam break from the same state are bit-identical, also when the thread count differs.
+TEST(CpuEngine, DeterministicAcrossRunsAndThreadCounts) {
+    const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
+    const int savedThreads = omp_get_max_threads();
+    auto run = [&](int threads, IntegratorType integ) {
+        omp_set_num_threads(threads);
+        auto s = c.settings;
+        s.integrator = integ;
+        CpuEngine<2> eng(s);
+        eng.setState(c.particles, TimeState{});
+        AdvanceResult res = eng.advance(1e9, 15);
+        EXPECT_FALSE(res.fault) << res.faultMessage;
+        EXPECT_EQ(res.steps, 15);
+        ParticleSet<2> ps;
+        TimeState ts;
+        eng.getState(ps, ts);
+        return std::make_pair(ps, ts);
+    };
+    for (auto integ : {IntegratorType::predictorCorrector, IntegratorType::leapfrog}) {
+        SCOPED_TRACE("integrator " + std::to_string(int(integ)));
+        const auto a = run(2, integ), b = run(2, integ), one = run(1, integ);
+        std::string what;
+        EXPECT_TRUE(bitIdentical(a.first, b.first, what)) << "repeat run differs in " << what;
+        EXPECT_TRUE(bitIdentical(a.first, one.first, what)) << "1 vs 2 threads differ in " << what;
+        EXPECT_EQ(std::memcmp(&a.second, &b.second, sizeof(TimeState)), 0);
+        EXPECT_EQ(std::memcmp(&a.second, &one.second, sizeof(TimeState)), 0);
+        // the state did move (the column starts to collapse), so the comparison is not of two copies of the seed
+        std::string w;
+        EXPECT_FALSE(bitIdentical(a.first, c.particles, w));
+        EXPECT_GT(a.second.time, 0.0);
+    }
+    omp_set_num_threads(savedThreads);
+}
+
+// The cell list and the all-pairs search give the same neighbours in the same order, hence bit-identical runs.
+TEST(CpuEngine, CellListAndAllPairsRunsIdentical) {
+    const int n = 20;
+    const double dx = 0.05;
+    const auto ps0 = blob<2>(n, dx, 0.5, 11);
+    auto s = blobSettings<2>(n, dx, IntegratorType::predictorCorrector);
+    // a domain smaller than the blob: part of it is clamped into the edge cells
+    s.meta.domainMin = {0.2, 0.2, 0};
+    s.meta.domainMax = {0.6, 0.6, 0};
+    auto runWith = [&](NeighbourSearch ns) {
+        auto si = s;
+        si.neighbourSearch = ns;
+        CpuEngine<2> eng(si);
+        eng.setState(ps0, TimeState{});
+        EXPECT_FALSE(eng.advance(1e9, 10).fault);
+        ParticleSet<2> ps;
+        TimeState ts;
+        eng.getState(ps, ts);
+        return ps;
+    };
+    std::string what;
+    EXPECT_TRUE(bitIdentical(runWith(NeighbourSearch::cellList), runWith(NeighbourSearch::allPairs), what)) << what;
+}
+
+// Mass is exactly conserved on the seeded dam break (fluid and boundary particles), and advance lands on the
+// target time exactly.
+TEST(CpuEngine, DamBreakMassConservedAndTargetTimeHit) {
+    const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
+    CpuEngine<2> eng(c.settings);
+    eng.setState(c.particles, TimeState{});
+    const Diagnostics d0 = eng.diagnostics();
+    EXPECT_NEAR(d0.fluidMass, 4096 * 1000 * 0.125 * 0.125, 1e-6);
+    const double tTarget = 0.0071;
+    const AdvanceResult res = eng.advance(tTarget, 1000);
+    ASSERT_FALSE(res.fault) << res.faultMessage;
+    EXPECT_GT(res.steps, 5);
+    ParticleSet<2> ps;
+    TimeState ts;
+    eng.getState(ps, ts);
+    EXPECT_EQ(ts.time, tTarget);
+    EXPECT_EQ(ts.step, res.steps);
+    const Diagnostics d1 = eng.diagnostics();
+    EXPECT_EQ(d1.fluidMass, d0.fluidMass);
+    ASSERT_EQ(ps.size(), c.particles.size());
+    EXPECT_EQ(ps.countKind(ParticleKind::fluid), c.particles.countKind(ParticleKind::fluid));
+    // boundary particles are fixed
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == ParticleKind::boundary) {
+            ASSERT_EQ(ps.x[0][i], c.particles.x[0][i]);
+            ASSERT_EQ(ps.x[1][i], c.particles.x[1][i]);
+        }
+    // the column falls: gravity acts, momentum points down
+    EXPECT_LT(d1.momentum[1], 0.0);
+}

@@ -1,0 +1,87 @@
+// Tait equation of state: the inverse round trip, the sound speed, and the hydrostatic initial state of the
+// seeded damBreakObstacle case.
+#include "common/CaseFixture.hpp"
+#include "physics/EquationOfState.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sph;
+
+namespace {
+TaitParams<double> tait(double rho0, double c0, double gamma) {
+    TaitParams<double> e;
+    e.rho0 = rho0;
+    e.gamma = gamma;
+    e.c0 = c0;
+    e.B = rho0 * c0 * c0 / gamma;
+    return e;
+}
+} // namespace
+
+TEST(EquationOfState, TaitRoundTrip) {
+    for (double gamma : {7.0, 1.0, 3.0})
+        for (double c0 : {34.3, 125.3, 10.0}) {
+            const auto e = tait(1000, c0, gamma);
+            for (int i = 0; i <= 400; ++i) {
+                const double rho = 1000 * (0.8 + 0.4 * i / 400.0); // 0.8 .. 1.2 rho0
+                const double back = taitDensity(e, taitPressure(e, rho));
+                EXPECT_NEAR(back, rho, 1e-12 * rho) << "gamma " << gamma << " c0 " << c0;
+            }
+            // and the other way round, from pressure
+            for (double p : {0.0, 1.0, 613.125, 1e4, 78480.0, -1e4}) {
+                const double back = taitPressure(e, taitDensity(e, p));
+                EXPECT_NEAR(back, p, 1e-12 * e.B) << "gamma " << gamma;
+            }
+        }
+}
+
+TEST(EquationOfState, ReferenceStateAndSoundSpeed) {
+    const auto e = tait(1000, 34.3, 7);
+    EXPECT_EQ(taitPressure(e, 1000.0), 0.0);
+    EXPECT_DOUBLE_EQ(taitSoundSpeed(e, 1000.0), 34.3);
+    // c^2 = dP/drho, by central difference
+    for (double rho : {980.0, 1000.0, 1013.0}) {
+        const double d = 1e-3;
+        const double dpdrho = (taitPressure(e, rho + d) - taitPressure(e, rho - d)) / (2 * d);
+        const double c = taitSoundSpeed(e, rho);
+        EXPECT_NEAR(c * c, dpdrho, 1e-6 * dpdrho);
+    }
+    // B (rho/rho0)^gamma - B by hand
+    EXPECT_NEAR(taitPressure(e, 1010.0), e.B * (std::pow(1.01, 7) - 1), 1e-9 * e.B);
+}
+
+// The seeded dam break starts hydrostatic: P(rho_i) = rho0 |g| (H - y_i) for every fluid particle below the
+// free surface (Monaghan 1994, sec. 3).
+TEST(EquationOfState, DamBreakObstacleStartsHydrostatic) {
+    const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
+    const auto& ps = c.particles;
+    const auto& eos = c.settings.params.eos;
+    const auto& gv = c.dicts.gravity.value;
+    const double g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+    ASSERT_NEAR(g, 9.81, 1e-12);
+    const double freeSurface = c.meta.floorLevel + c.meta.fluidHeight;
+    EXPECT_NEAR(freeSurface, 8.0625, 1e-12);
+    // c0^2 = 200 g H with H = 8 m
+    EXPECT_NEAR(eos.c0 * eos.c0, 200 * 9.81 * 8.0, 1e-9);
+    std::size_t checked = 0;
+    double maxRel = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != ParticleKind::fluid) {
+            EXPECT_EQ(ps.rho[i], eos.rho0);
+            continue;
+        }
+        const double depth = freeSurface - ps.x[1][i];
+        ASSERT_GT(depth, 0.0);
+        const double expected = eos.rho0 * g * depth;
+        const double p = taitPressure(eos, ps.rho[i]);
+        const double rel = std::abs(p - expected) / expected;
+        maxRel = std::max(maxRel, rel);
+        EXPECT_LT(rel, 1e-10) << "particle " << i << " y = " << ps.x[1][i];
+        EXPECT_EQ(ps.m[i], eos.rho0 * 0.125 * 0.125);
+        ++checked;
+    }
+    EXPECT_EQ(checked, 4096u);
+    RecordProperty("maxRelativePressureError", std::to_string(maxRel));
+}

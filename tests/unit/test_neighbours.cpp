@@ -1,0 +1,188 @@
+// Neighbour search: the cell list must give exactly the all-pairs list (same neighbours, same order) on
+// random clouds, on points sitting exactly on cell edges, and on points outside the domain (clamped).
+#include "neighbours/NeighbourList.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace sph;
+
+namespace {
+
+template <int D> struct Cloud {
+    std::array<std::vector<double>, D> x;
+    void add(const std::array<double, D>& p) {
+        for (int k = 0; k < D; ++k) x[k].push_back(p[k]);
+    }
+    std::size_t size() const { return x[0].size(); }
+    std::array<const double*, D> ptrs() const {
+        std::array<const double*, D> p;
+        for (int k = 0; k < D; ++k) p[k] = x[k].data();
+        return p;
+    }
+};
+
+// Compares the two lists entry by entry and returns the number of pairs found.
+template <int D> std::size_t expectSameLists(const Cloud<D>& c, double radius, const double* lo, const double* hi) {
+    NeighbourList<D> cell, all;
+    cell.buildCellList(c.ptrs(), c.size(), radius, lo, hi);
+    all.buildAllPairs(c.ptrs(), c.size(), radius);
+    EXPECT_EQ(cell.size(), c.size());
+    EXPECT_EQ(all.size(), c.size());
+    EXPECT_EQ(cell.totalPairs(), all.totalPairs());
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        std::vector<std::uint32_t> a(cell.begin(i), cell.end(i)), b(all.begin(i), all.end(i));
+        if (a != b && mismatches++ < 5) {
+            std::string p;
+            for (int k = 0; k < D; ++k) p += std::to_string(c.x[k][i]) + " ";
+            ADD_FAILURE() << "particle " << i << " at (" << p << "): cell list has " << a.size()
+                          << " neighbours, all pairs " << b.size();
+        }
+    }
+    EXPECT_EQ(mismatches, 0u);
+    // the all-pairs reference itself: symmetric, self excluded, sorted, every pair within the radius
+    for (std::size_t i = 0; i < c.size(); ++i)
+        for (const std::uint32_t* j = all.begin(i); j != all.end(i); ++j) {
+            EXPECT_NE(*j, i);
+            if (j + 1 != all.end(i)) EXPECT_LT(*j, *(j + 1));
+            double r2 = 0;
+            for (int k = 0; k < D; ++k) r2 += (c.x[k][i] - c.x[k][*j]) * (c.x[k][i] - c.x[k][*j]);
+            EXPECT_LT(r2, radius * radius);
+            bool back = false;
+            for (const std::uint32_t* q = all.begin(*j); q != all.end(*j); ++q) back = back || *q == i;
+            EXPECT_TRUE(back);
+        }
+    return all.totalPairs();
+}
+
+// A random cloud over a domain [lo, hi], plus points on exact multiples of the cell size (cell edges and
+// corners, which is where the cell index flips), pairs at exactly one radius along an axis, and points outside
+// the domain on every side.
+template <int D> Cloud<D> makeCloud(std::mt19937_64& rng, double radius, const double* lo, const double* hi,
+                                    std::size_t nRandom) {
+    Cloud<D> c;
+    std::uniform_real_distribution<double> u(0, 1);
+    std::array<double, D> p;
+    for (std::size_t n = 0; n < nRandom; ++n) {
+        for (int k = 0; k < D; ++k) p[k] = lo[k] + u(rng) * (hi[k] - lo[k]);
+        c.add(p);
+    }
+    // cell edges: the grid origin is lo and the cell is the radius (the domain is small enough not to widen it)
+    std::uniform_int_distribution<int> cellIdx(0, int((hi[0] - lo[0]) / radius));
+    for (int n = 0; n < 300; ++n) {
+        for (int k = 0; k < D; ++k) {
+            const bool onEdge = u(rng) < 0.7;
+            p[k] = onEdge ? lo[k] + cellIdx(rng) * radius : lo[k] + u(rng) * (hi[k] - lo[k]);
+        }
+        c.add(p);
+        // a partner at exactly one radius (excluded: r < radius) and one just inside, along a random axis
+        const int axis = int(u(rng) * D);
+        auto q = p;
+        q[axis] += radius;
+        c.add(q);
+        q[axis] = std::nextafter(q[axis], p[axis]);
+        c.add(q);
+        // the last representable point of the previous cell
+        q = p;
+        q[axis] = std::nextafter(p[axis], -1e300);
+        c.add(q);
+    }
+    // outside the domain: beyond each face (clamped into the edge cells), including far away
+    for (int n = 0; n < 200; ++n) {
+        for (int k = 0; k < D; ++k) p[k] = lo[k] + u(rng) * (hi[k] - lo[k]);
+        const int axis = int(u(rng) * D);
+        const double depth = (n % 4 == 0) ? 50 * radius * u(rng) : 1.5 * radius * u(rng);
+        p[axis] = (n % 2) ? hi[axis] + depth : lo[axis] - depth;
+        c.add(p);
+        auto q = p; // a companion close by, also outside
+        q[axis] += (n % 2 ? 0.4 : -0.4) * radius;
+        c.add(q);
+    }
+    // a tight cluster outside a corner: all of it lands in the corner cell
+    for (int n = 0; n < 30; ++n) {
+        for (int k = 0; k < D; ++k) p[k] = hi[k] + 0.3 * radius + 0.5 * radius * u(rng);
+        c.add(p);
+    }
+    return c;
+}
+
+template <int D> void checkClouds(unsigned seed) {
+    std::mt19937_64 rng(seed);
+    const double lo2[3] = {-1.0, 0.0, -0.5}, hi2[3] = {2.0, 1.5, 0.75};
+    for (double radius : {0.1, 0.1625, 0.25, 0.4875, 0.73}) {
+        SCOPED_TRACE("D=" + std::to_string(D) + " radius=" + std::to_string(radius));
+        const std::size_t n = D == 2 ? 1500 : 2500;
+        auto c = makeCloud<D>(rng, radius, lo2, hi2, n);
+        const std::size_t pairs = expectSameLists<D>(c, radius, lo2, hi2);
+        EXPECT_GT(pairs, c.size()); // a real test: on average more than one neighbour
+    }
+}
+
+} // namespace
+
+TEST(NeighbourList, CellListEqualsAllPairs2D) { checkClouds<2>(2024); }
+TEST(NeighbourList, CellListEqualsAllPairs3D) { checkClouds<3>(4048); }
+
+// A regular lattice at spacing exactly equal to the radius times 1, 1/2 and 1/3: neighbours at exactly the
+// radius are excluded, diagonal ones are counted by hand.
+TEST(NeighbourList, LatticeCountsByHand2D) {
+    const double radius = 0.25;
+    Cloud<2> c;
+    const int n = 12;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) c.add({i * radius / 2, j * radius / 2});
+    const double lo[2] = {0, 0}, hi[2] = {(n - 1) * radius / 2, (n - 1) * radius / 2};
+    expectSameLists<2>(c, radius, lo, hi);
+    NeighbourList<2> nl;
+    nl.buildCellList(c.ptrs(), c.size(), radius, lo, hi);
+    // an interior point at spacing radius/2: offsets (+-1,0),(0,+-1),(+-1,+-1) are closer than the radius,
+    // (+-2,0) is exactly at it (excluded), (+-2,+-1) is beyond
+    EXPECT_EQ(nl.numNeighbours(5 * n + 5), 8);
+    // the corner: (1,0),(0,1),(1,1)
+    EXPECT_EQ(nl.numNeighbours(0), 3);
+}
+
+TEST(NeighbourList, EmptyAndSingle) {
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    Cloud<3> c;
+    NeighbourList<3> nl;
+    nl.buildCellList(c.ptrs(), 0, 0.1, lo, hi);
+    EXPECT_EQ(nl.size(), 0u);
+    c.add({0.5, 0.5, 0.5});
+    nl.buildCellList(c.ptrs(), 1, 0.1, lo, hi);
+    ASSERT_EQ(nl.size(), 1u);
+    EXPECT_EQ(nl.numNeighbours(0), 0);
+    // two coincident points are neighbours of each other
+    c.add({0.5, 0.5, 0.5});
+    nl.buildCellList(c.ptrs(), 2, 0.1, lo, hi);
+    EXPECT_EQ(nl.numNeighbours(0), 1);
+    EXPECT_EQ(nl.neighbour(1, 0), 0u);
+}
+
+// Pairs straddling cell edges at a distance one ulp short of the radius, the worst case for the floor() of
+// the cell index: the two points sit just below consecutive cell edges, so any rounding of one index
+// upwards loses the pair.
+TEST(NeighbourList, PairsJustInsideTheRadiusAcrossCellEdges) {
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (double radius : {0.1, 0.1625, 0.3, 0.4875, 0.13, 0.07}) {
+        SCOPED_TRACE("radius=" + std::to_string(radius));
+        const double lo[2] = {-0.37, 0.11}, hi[2] = {3.0, 2.0};
+        Cloud<2> c;
+        for (int n = 0; n < 400; ++n) {
+            const int k = 1 + int(u(rng) * ((hi[0] - lo[0]) / radius - 2));
+            const double y = lo[1] + u(rng) * (hi[1] - lo[1]);
+            const double a = std::nextafter(lo[0] + k * radius, -1e300);
+            double b = a + radius;
+            while ((b - a) * (b - a) >= radius * radius) b = std::nextafter(b, -1e300);
+            c.add({a, y});
+            c.add({b, y});
+        }
+        expectSameLists<2>(c, radius, lo, hi);
+    }
+}
