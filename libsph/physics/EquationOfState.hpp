@@ -14,13 +14,22 @@ template <class T> struct TaitParams {
     T c0;
 };
 
+// gamma = 7 (water, Monaghan 1994) is evaluated by multiplications: exact, and it keeps the special-function
+// units free in the GPU pair loop; any other gamma goes through pow.
 template <class T> SPH_HD T taitPressure(const TaitParams<T>& e, T rho) {
-    return e.B * (pow(rho / e.rho0, e.gamma) - T(1));
+    T r = rho / e.rho0;
+    if (e.gamma == T(7)) {
+        T r2 = r * r;
+        return e.B * (r2 * r2 * r2 * r - T(1));
+    }
+    return e.B * (pow(r, e.gamma) - T(1));
 }
 
 // c^2 = dP/drho = c0^2 (rho/rho0)^(gamma - 1)
 template <class T> SPH_HD T taitSoundSpeed(const TaitParams<T>& e, T rho) {
-    return e.c0 * sqrt(pow(rho / e.rho0, e.gamma - T(1)));
+    T r = rho / e.rho0;
+    if (e.gamma == T(7)) return e.c0 * r * r * r;
+    return e.c0 * pow(r, T(0.5) * (e.gamma - T(1)));
 }
 
 // Inverse of the Tait equation: rho = rho0 (1 + P/B)^(1/gamma). Used by the hydrostatic start.

@@ -32,21 +32,26 @@ template <int D, class T> struct ParticleRates {
     }
 };
 
-// The per-particle quantities the pair loop reads for i and for j.
+// The per-particle quantities the pair loop reads for i and for j. The pressure enters only as P/rho^2, so
+// that is what is carried (the GPU stores it beside the velocity); sound speeds are needed only by the
+// viscosity of approaching pairs and are computed there.
 template <int D, class T> struct FluidState {
     Vec<D, T> x;
     Vec<D, T> v;
     T rho;
-    T p;
-    T c;
+    T pOverRho2; // P / rho^2
     T m;
 };
+
+template <class T> SPH_HD T pressureOverRho2(const TaitParams<T>& eos, T rho) {
+    return taitPressure(eos, rho) / (rho * rho);
+}
 
 // Derived quantities that depend on one particle only, computed once per particle before the pair loop.
 template <int D, class T>
 SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, T>& x, const Vec<D, T>& v,
                                        T rho, T m) {
-    return {x, v, rho, taitPressure(prm.eos, rho), taitSoundSpeed(prm.eos, rho), m};
+    return {x, v, rho, pressureOverRho2(prm.eos, rho), m};
 }
 
 template <int D, class T>
@@ -57,23 +62,22 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
     if (kv.F == T(0) && kv.W == T(0)) return;
     Vec<D, T> vij = a.v - b.v;
     T vr = dot(vij, rij);
+    T invRhoij = T(2) / (a.rho + b.rho);
     T pi = T(0);
     if (vr < T(0)) {
         T mu = prm.kernel.h * vr / (r2 + prm.eta2);
-        T cij = T(0.5) * (a.c + b.c);
-        T rhoij = T(0.5) * (a.rho + b.rho);
-        pi = (-prm.alpha * cij * mu + prm.beta * mu * mu) / rhoij;
+        T cij = T(0.5) * (taitSoundSpeed(prm.eos, a.rho) + taitSoundSpeed(prm.eos, b.rho));
+        pi = (-prm.alpha * cij * mu + prm.beta * mu * mu) * invRhoij;
         T amu = -mu;
         out.maxMu = amu > out.maxMu ? amu : out.maxMu;
     }
-    T pterm = a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho) + pi;
+    T pterm = a.pOverRho2 + b.pOverRho2 + pi;
     // grad_i W_ij = F r_ij, so v_ij . grad W = F (v_ij . r_ij)
     T mF = b.m * kv.F;
     out.dvdt -= (mF * pterm) * rij;
     out.drhodt += mF * vr;
     out.dedt += T(0.5) * mF * pterm * vr;
-    T rhoij = T(0.5) * (a.rho + b.rho);
-    out.xsph -= (prm.xsphEps * b.m * kv.W / rhoij) * vij; // v_ji = -v_ij
+    out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
 }
 
 } // namespace sph

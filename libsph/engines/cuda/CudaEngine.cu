@@ -4,6 +4,7 @@
 #include "engines/cuda/CudaEngineFactory.hpp"
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cub/device/device_scan.cuh>
 #include <fmt/format.h>
 
@@ -128,7 +129,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     }
     allocate(int(ps.size()));
     for (std::size_t i = 0; i < ps.size(); ++i) {
-        float p = taitPressure(v_.prm.eos, float(ps.rho[i]));
+        float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             x[k] = float(ps.x[k][i]);
@@ -159,9 +160,15 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     int dev = 0, sms = 132;
     SPH_CUDA(cudaGetDevice(&dev));
     SPH_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
+    // Lanes per particle in the force kernel: at least 4 so the hit compaction pays, more when the case is
+    // too small to fill the GPU. SPHFOAM_TPP overrides it for tuning.
     long long wanted = (long long)sms * 2048;
-    threadsPerParticle_ = 1;
+    threadsPerParticle_ = D == 2 ? 4 : 8;
     while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted) threadsPerParticle_ *= 2;
+    if (const char* env = std::getenv("SPHFOAM_TPP")) {
+        int t = std::atoi(env);
+        if (t == 4 || t == 8 || t == 16 || t == 32) threadsPerParticle_ = t;
+    }
     buildGraph();
 }
 
@@ -219,8 +226,6 @@ void CudaEngine<D>::enqueueStepWith() {
 
 template <int D> void CudaEngine<D>::enqueueStep() {
     switch (threadsPerParticle_) {
-    case 1: enqueueStepWith<1>(); break;
-    case 2: enqueueStepWith<2>(); break;
     case 4: enqueueStepWith<4>(); break;
     case 8: enqueueStepWith<8>(); break;
     case 16: enqueueStepWith<16>(); break;

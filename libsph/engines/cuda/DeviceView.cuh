@@ -39,7 +39,7 @@ struct StepSettings {
 template <int D> struct DeviceView {
     int n;
     float4* A;       // x, y, z, rho
-    float4* B;       // vx, vy, vz, p
+    float4* B;       // vx, vy, vz, P/rho^2
     float* e;        // specific internal energy
     std::uint32_t* slot;
     float4* Ra;      // rates: dv/dt (xyz), drho/dt

@@ -24,11 +24,11 @@ template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, 
 // steps are skipped until the next graph launch, which starts with the sort.
 __device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault | c->needSort; }
 
-// Visits every particle in the 3^D cells around x. Cells are numbered x-fastest, so the three cells of a row
-// are one contiguous range of the sorted arrays: 3 ranges in 2D, 9 in 3D.
+// Visits the rows of the 3^D cells around x. Cells are numbered x-fastest, so the three cells of a row are
+// one contiguous range [begin, end) of the sorted arrays: 3 ranges in 2D, 9 in 3D.
 template <int D, class F>
-__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
-                                                 const Vec<D, float>& x, F&& f) {
+__device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
+                                               const Vec<D, float>& x, F&& f) {
     int c[D];
     for (int k = 0; k < D; ++k) c[k] = g.coord(x[k], k);
     const int x0 = max(c[0] - 1, 0), x1 = min(c[0] + 1, g.dims[0] - 1);
@@ -41,9 +41,16 @@ __device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, co
     for (int z = z0; z <= z1; ++z)
         for (int y = y0; y <= y1; ++y) {
             int row = (z * g.dims[1] + y) * g.dims[0];
-            std::uint32_t end = cellStart[row + x1 + 1];
-            for (std::uint32_t j = cellStart[row + x0]; j < end; ++j) f(j);
+            f(cellStart[row + x0], cellStart[row + x1 + 1]);
         }
+}
+
+template <int D, class F>
+__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
+                                                 const Vec<D, float>& x, F&& f) {
+    forEachCellRow<D>(g, cellStart, x, [&](std::uint32_t b, std::uint32_t e) {
+        for (std::uint32_t j = b; j < e; ++j) f(j);
+    });
 }
 
 template <int D> __device__ __forceinline__ ParticleRates<D, float> loadRates(float4 a, float4 b) {
@@ -69,47 +76,81 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
     }
 }
 
-// Rates of every fluid particle, TPP threads per particle: one thread each when there are enough particles
-// to fill the GPU, up to a warp per particle for small cases so the candidates are shared out and the
-// machine is not left latency-bound. With reduceDt the smallest stable step goes to ctrl->dtMinBits.
+// Rates of every fluid particle, computed by a group of TPP lanes (4..32, within one warp) per particle.
+// The lanes test consecutive candidates together (coalesced loads), and the hits are compacted through a
+// small shared-memory queue so that the pair physics always runs with the whole group busy: without it the
+// ~10 % (3D) to ~25 % (2D) of candidates that are neighbours would make every lane wait for the pair branch
+// of any other lane. With reduceDt the smallest stable step goes to ctrl->dtMinBits.
+constexpr int kForceBlock = 128;
+
 template <int D, int TPP>
-__global__ void kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
+__global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt,
+                                                      int onlyIfRatesInvalid) {
+    static_assert(TPP >= 2 && TPP <= 32 && (TPP & (TPP - 1)) == 0, "TPP: a power of two in [2, 32]");
     const Control* ctrl = v.ctrl;
     if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
+    __shared__ std::uint32_t queue[kForceBlock * 2];
     const int t = blockIdx.x * blockDim.x + threadIdx.x;
-    const int i = t / TPP, lane = t % TPP;
+    const int i = t / TPP, lane = threadIdx.x % TPP;
+    const int warpLane = threadIdx.x & 31, groupBase = warpLane & ~(TPP - 1);
+    const unsigned groupMask = (TPP == 32 ? 0xffffffffu : ((1u << TPP) - 1u)) << groupBase;
+    std::uint32_t* q = queue + 2 * (threadIdx.x - lane); // 2*TPP entries per group
     const bool active = i < v.n && !(v.slot[i] & kBoundaryBit); // uniform within a group
     const auto& prm = v.prm;
     ParticleRates<D, float> r = ParticleRates<D, float>::zero();
     FluidState<D, float> si;
     if (active) {
         const float4 a = v.A[i], b = v.B[i];
-        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, taitSoundSpeed(prm.eos, a.w), v.massFluid};
+        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, v.massFluid};
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
-        int k = 0;
-        forEachCandidate<D>(v.grid, v.cellStart, si.x, [&](std::uint32_t j) {
-            if (TPP > 1 && (k++ % TPP) != lane) return;
-            const float4 aj = __ldg(&v.A[j]);
-            Vec<D, float> xj = xyz<D>(aj);
-            if (norm2(si.x - xj) >= reach2) return;
-            const float4 bj = __ldg(&v.B[j]);
-            const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
-            FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, taitSoundSpeed(prm.eos, aj.w),
-                                    boundary ? v.massBoundary : v.massFluid};
+        auto pair = [&](std::uint32_t j) {
+            const float4 aj = v.A[j], bj = v.B[j];
+            const bool boundary = v.slot[j] & kBoundaryBit;
+            FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
             accumulateNeighbour(prm, si, sj, boundary, r);
+        };
+        int count = 0; // queued hits, uniform within the group
+        forEachCellRow<D>(v.grid, v.cellStart, si.x, [&](std::uint32_t b, std::uint32_t e) {
+            for (std::uint32_t base = b; base < e; base += TPP) {
+                const std::uint32_t j = base + lane;
+                bool hit = false;
+                if (j < e) hit = norm2(si.x - xyz<D>(__ldg(&v.A[j]))) < reach2;
+                const unsigned m = __ballot_sync(groupMask, hit) >> groupBase;
+                if (hit) q[count + __popc(m & ((1u << lane) - 1u))] = j;
+                count += __popc(m);
+                __syncwarp(groupMask);
+                if (count >= TPP) { // a full round of pairs, one per lane
+                    pair(q[lane]);
+                    count -= TPP;
+                    std::uint32_t rest = lane < count ? q[TPP + lane] : 0u;
+                    __syncwarp(groupMask);
+                    if (lane < count) q[lane] = rest;
+                    __syncwarp(groupMask);
+                }
+            }
         });
+        if (lane < count) pair(q[lane]);
+        for (int off = TPP / 2; off > 0; off >>= 1) {
+            for (int k = 0; k < D; ++k) {
+                r.dvdt[k] += __shfl_xor_sync(groupMask, r.dvdt[k], off, TPP);
+                r.xsph[k] += __shfl_xor_sync(groupMask, r.xsph[k], off, TPP);
+            }
+            r.drhodt += __shfl_xor_sync(groupMask, r.drhodt, off, TPP);
+            r.dedt += __shfl_xor_sync(groupMask, r.dedt, off, TPP);
+            r.maxMu = fmaxf(r.maxMu, __shfl_xor_sync(groupMask, r.maxMu, off, TPP));
+        }
     }
-    if (TPP > 1) groupReduce<TPP>(r);
     float dtLocal = FLT_MAX;
     if (active && lane == 0) {
         finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
-        dtLocal = particleStableDt(prm, si.c, r.dvdt, r.maxMu);
+        dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
     }
     if (!reduceDt) return;
+    __syncwarp();
     for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
-    if ((threadIdx.x & 31) == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
+    if (warpLane == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
 // One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
@@ -151,7 +192,7 @@ template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const
 template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
                                                             bool finalOfStep) {
     v.A[i] = pack<D>(s.x, s.rho);
-    v.B[i] = pack<D>(s.v, taitPressure(v.prm.eos, s.rho));
+    v.B[i] = pack<D>(s.v, pressureOverRho2(v.prm.eos, s.rho));
     v.e[i] = s.e;
     if (!finalOfStep) return;
     bool finite = isfinite(s.rho) && isfinite(s.e);
