@@ -6,6 +6,8 @@
 #include "io/VtkWriter.hpp"
 #include "run/CaseSetup.hpp"
 #include <chrono>
+#include <future>
+#include <optional>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -62,7 +64,8 @@ template <int D> class TimeLoop {
         double setupSeconds = seconds(t0);
         fmt::print(log_, "Setup (dictionaries, state, engine start) = {:.3f} s\n\n", setupSeconds);
 
-        VtkSeries series(opt_.caseDir / "VTK" / (caseName() + ".vtk.series"));
+        series_.emplace(opt_.caseDir / "VTK" / (caseName() + ".vtk.series"));
+        VtkSeries& series = *series_;
         if (ts.step == 0) writeVtkOnly(ps, ts, series); // the initial state, so ParaView shows t = 0 too
 
         const auto& cd = dicts_.control;
@@ -79,18 +82,22 @@ template <int D> class TimeLoop {
             stepsDone += r.steps;
             engine->getState(ps, ts);
             if (r.fault) {
+                finishPendingWrite();
                 fmt::print(log_, "\n--> numerical fault at step {} (time {:.6g} s): {}\n", ts.step, ts.time,
                            r.faultMessage);
                 throw Error(fmt::format("numerical fault at step {}, time {:.6g} s: {}; the last good state is "
                                         "the latest time directory",
                                         ts.step, ts.time, r.faultMessage));
             }
-            writeTime(ps, ts, series);
+            // The files are written by a background task while the engine goes on to the next write time; the
+            // previous write must have finished (and its errors surface) first.
+            finishPendingWrite();
+            pending_ = std::async(std::launch::async, [this, snapshot = ps, ts, &series] { writeTime(snapshot, ts, series); });
             double wall = seconds(loopStart);
             double rate = advanceSeconds > 0 ? double(r.steps) * double(ps.size()) / advanceSeconds : 0;
             double frac = (ts.time - simStart) / std::max(1e-300, cd.endTime - simStart);
             double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
-            Diagnostics dg = engine->diagnostics();
+            Diagnostics dg = computeDiagnostics(ps, settings_.params.g);
             fmt::print(log_, "Time = {}\n", timeName(ts.time));
             fmt::print(log_, "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
                        ts.deltaT, r.steps, ts.step, rate, eta);
@@ -98,6 +105,7 @@ template <int D> class TimeLoop {
                        dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
             fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0), std::round(seconds(t0)));
         }
+        finishPendingWrite();
         double loopSeconds = seconds(loopStart);
         fmt::print(log_, "Steps = {}  particle-steps/s = {:.4g}  (setup {:.3f} s excluded)\n", stepsDone,
                    loopSeconds > 0 ? double(stepsDone) * double(ps.size()) / loopSeconds : 0.0, setupSeconds);
@@ -105,6 +113,10 @@ template <int D> class TimeLoop {
     }
 
   private:
+    void finishPendingWrite() {
+        if (pending_.valid()) pending_.get(); // rethrows a failed write
+    }
+
     static double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
     std::string caseName() const { return fs::absolute(opt_.caseDir).lexically_normal().filename().string(); }
 
@@ -145,6 +157,8 @@ template <int D> class TimeLoop {
     CaseDictionaries dicts_;
     CaseMeta meta_;
     EngineSettings<D> settings_;
+    std::optional<VtkSeries> series_; // outlives pending_ (declared first, destroyed last)
+    std::future<void> pending_;
 };
 
 } // namespace

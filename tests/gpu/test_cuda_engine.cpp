@@ -70,6 +70,22 @@ TEST(CudaEngine, AgreesWithCpuOnDamBreakObstacleLeapfrog) {
     expectAgreement(c, 250);
 }
 
+// The CUDA engine re-sorts only when the Verlet skin is used up (StepKernels.cuh, storeState); the CPU engine
+// here tests every pair of particles at every evaluation. 600 steps take the flow to ~3 m/s, i.e. many re-sorts.
+TEST(CudaEngine, VerletSkinRuleMatchesAllPairs) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
+    auto allPairs = c;
+    allPairs.settings.neighbourSearch = NeighbourSearch::allPairs;
+    RunResult<2> cpu = runSteps<2>(EngineChoice::cpu, allPairs, 600);
+    RunResult<2> gpu = runSteps<2>(EngineChoice::cuda, c, 600);
+    double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
+    std::printf("[skin vs allPairs] 600 steps to t = %.4f s, max speed %.3f m/s: RMS position difference / dx = %.3e\n",
+                cpu.ts.time, cpu.dg.maxSpeed, rms);
+    EXPECT_GT(cpu.dg.maxSpeed, 2.0); // the flow moved far enough to need several re-sorts
+    EXPECT_LT(rms, 1e-3);
+}
+
 TEST(CudaEngine, AgreesWithCpuIn3D) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");

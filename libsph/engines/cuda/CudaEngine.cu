@@ -34,8 +34,13 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     v_.prm = toFloat(s.params);
     const double reach = std::max(s.params.kernel.radius, s.params.lj.r0);
     const double skin = s.verletSkin * reach;
-    // Cells one reach plus one skin wide: pairs within reach now were within reach + skin at the last sort.
-    v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(), reach + skin);
+    // Cells (reach + skin) / R wide with a stencil of R cells each way: pairs within reach now were within
+    // reach + skin at the last sort. R = 2 in 2D (fewer candidates); R = 1 in 3D, where R = 2 is also faster but
+    // its cell tables take the memory over 128 B per particle. SPHFOAM_CELLS_PER_REACH overrides.
+    v_.cellsPerReach = D == 2 ? 2 : 1;
+    if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::atoi(env) == 2 ? 2 : 1;
+    v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
+                                     (reach + skin) / v_.cellsPerReach);
     numCells_ = int(v_.grid.numCells());
     v_.step = {s.adjustTimeStep ? 1 : 0,
                float(s.maxCo),
@@ -44,7 +49,7 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
                float(s.minDeltaT),
                float(s.rhoMinFactor * s.params.eos.rho0),
                float(s.rhoMaxFactor * s.params.eos.rho0),
-               float(0.25 * skin * skin)};
+               float(0.5 * skin)};
 }
 
 template <int D> CudaEngine<D>::~CudaEngine() {
@@ -160,14 +165,17 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     int dev = 0, sms = 132;
     SPH_CUDA(cudaGetDevice(&dev));
     SPH_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
-    // Lanes per particle in the force kernel: at least 4 so the hit compaction pays, more when the case is
-    // too small to fill the GPU. SPHFOAM_TPP overrides it for tuning.
+    // Lanes per particle in the force kernel: one thread per particle when the case fills the GPU; otherwise
+    // groups of 4..32 lanes with hit compaction (measured: bench/NOTES.md). SPHFOAM_TPP overrides it.
     long long wanted = (long long)sms * 2048;
-    threadsPerParticle_ = D == 2 ? 4 : 8;
-    while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted) threadsPerParticle_ *= 2;
+    threadsPerParticle_ = 1;
+    if ((long long)n_ * 2 < wanted) {
+        threadsPerParticle_ = D == 2 ? 4 : 8;
+        while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted) threadsPerParticle_ *= 2;
+    }
     if (const char* env = std::getenv("SPHFOAM_TPP")) {
         int t = std::atoi(env);
-        if (t == 4 || t == 8 || t == 16 || t == 32) threadsPerParticle_ = t;
+        if (t == 1 || t == 4 || t == 8 || t == 16 || t == 32) threadsPerParticle_ = t;
     }
     buildGraph();
 }
@@ -204,21 +212,31 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
+// Launches the force kernel of TPP lanes per particle (1: one thread per particle).
+template <int D, int TPP> struct ForceLaunch {
+    static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce, int onlyIf) {
+        if constexpr (TPP == 1)
+            kForceThread<D><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+        else
+            kForce<D, TPP><<<blocks((long long)n * TPP), kForceBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+    }
+};
+
 template <int D>
 template <int TPP>
 void CudaEngine<D>::enqueueStepWith() {
-    const int g = blocks((long long)n_ * TPP);
+    using F = ForceLaunch<D, TPP>;
     if (s_.integrator == IntegratorType::predictorCorrector) {
-        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0);
+        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0);
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 0, 0);
+        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 0, 0);
         kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
     } else {
-        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
+        F::run(n_, stream_, v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        kForce<D, TPP><<<g, kBlock, 0, stream_>>>(v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
+        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
         kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
     }
     SPH_CUDA_LAUNCH("step kernels");
@@ -226,6 +244,7 @@ void CudaEngine<D>::enqueueStepWith() {
 
 template <int D> void CudaEngine<D>::enqueueStep() {
     switch (threadsPerParticle_) {
+    case 1: enqueueStepWith<1>(); break;
     case 4: enqueueStepWith<4>(); break;
     case 8: enqueueStepWith<8>(); break;
     case 16: enqueueStepWith<16>(); break;

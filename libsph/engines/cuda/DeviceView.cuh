@@ -33,7 +33,7 @@ struct StepSettings {
     int adjustTimeStep;
     float maxCo, fixedDt, maxDeltaT, minDeltaT;
     float rhoMin, rhoMax;  // kg/m^3, the density band
-    float skinHalf2;       // (skin/2)^2: re-sort when a particle moved farther than this since the last sort
+    float skinHalf;        // m, half the skin: re-sort before any particle can move farther since the last sort
 };
 
 template <int D> struct DeviceView {
@@ -53,6 +53,7 @@ template <int D> struct DeviceView {
     std::uint32_t* cellCount;
     std::uint32_t* cellStartNew;
     CellGrid<D, float> grid;
+    int cellsPerReach; // R: cells are (reach + skin) / R wide and the stencil is 2R + 1 cells per axis
     float massFluid, massBoundary;
     SphParams<D, float> prm;
     StepSettings step;

@@ -24,19 +24,20 @@ template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, 
 // steps are skipped until the next graph launch, which starts with the sort.
 __device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault | c->needSort; }
 
-// Visits the rows of the 3^D cells around x. Cells are numbered x-fastest, so the three cells of a row are
-// one contiguous range [begin, end) of the sorted arrays: 3 ranges in 2D, 9 in 3D.
+// Visits the rows of the (2R+1)^D cells around x, R = cells per interaction reach (1 or 2). Cells are numbered
+// x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays. Smaller cells
+// (R = 2) test fewer candidates: in 3D 5^3 cells of reach/2 hold ~58 % of the particles of 3^3 cells of reach.
 template <int D, class F>
-__device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
+__device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, int R, const std::uint32_t* cellStart,
                                                const Vec<D, float>& x, F&& f) {
     int c[D];
     for (int k = 0; k < D; ++k) c[k] = g.coord(x[k], k);
-    const int x0 = max(c[0] - 1, 0), x1 = min(c[0] + 1, g.dims[0] - 1);
-    const int y0 = max(c[1] - 1, 0), y1 = min(c[1] + 1, g.dims[1] - 1);
+    const int x0 = max(c[0] - R, 0), x1 = min(c[0] + R, g.dims[0] - 1);
+    const int y0 = max(c[1] - R, 0), y1 = min(c[1] + R, g.dims[1] - 1);
     int z0 = 0, z1 = 0;
     if constexpr (D == 3) {
-        z0 = max(c[2] - 1, 0);
-        z1 = min(c[2] + 1, g.dims[2] - 1);
+        z0 = max(c[2] - R, 0);
+        z1 = min(c[2] + R, g.dims[2] - 1);
     }
     for (int z = z0; z <= z1; ++z)
         for (int y = y0; y <= y1; ++y) {
@@ -46,9 +47,9 @@ __device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, cons
 }
 
 template <int D, class F>
-__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, const std::uint32_t* cellStart,
+__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, int R, const std::uint32_t* cellStart,
                                                  const Vec<D, float>& x, F&& f) {
-    forEachCellRow<D>(g, cellStart, x, [&](std::uint32_t b, std::uint32_t e) {
+    forEachCellRow<D>(g, R, cellStart, x, [&](std::uint32_t b, std::uint32_t e) {
         for (std::uint32_t j = b; j < e; ++j) f(j);
     });
 }
@@ -74,6 +75,39 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
         r.dedt += __shfl_xor_sync(0xffffffffu, r.dedt, off);
         r.maxMu = fmaxf(r.maxMu, __shfl_xor_sync(0xffffffffu, r.maxMu, off));
     }
+}
+
+// One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
+// below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue traffic.
+template <int D> __global__ void __launch_bounds__(128) kForceThread(DeviceView<D> v, float4* Ra, float4* Rb,
+                                                                      int reduceDt, int onlyIfRatesInvalid) {
+    const Control* ctrl = v.ctrl;
+    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
+    const int i = blockIdx.x * blockDim.x + threadIdx.x;
+    float dtLocal = FLT_MAX;
+    if (i < v.n && !(v.slot[i] & kBoundaryBit)) {
+        const auto& prm = v.prm;
+        const float4 a = v.A[i], b = v.B[i];
+        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, v.massFluid};
+        ParticleRates<D, float> r = ParticleRates<D, float>::zero();
+        const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
+        forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t j) {
+            const float4 aj = __ldg(&v.A[j]);
+            Vec<D, float> xj = xyz<D>(aj);
+            if (norm2(si.x - xj) >= reach2) return;
+            const float4 bj = __ldg(&v.B[j]);
+            const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
+            FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
+            accumulateNeighbour(prm, si, sj, boundary, r);
+        });
+        finishRates(prm, r);
+        Ra[i] = pack<D>(r.dvdt, r.drhodt);
+        Rb[i] = pack<D>(r.xsph, r.dedt);
+        dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+    }
+    if (!reduceDt) return;
+    for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
+    if ((threadIdx.x & 31) == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
 // Rates of every fluid particle, computed by a group of TPP lanes (4..32, within one warp) per particle.
@@ -110,7 +144,7 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
             accumulateNeighbour(prm, si, sj, boundary, r);
         };
         int count = 0; // queued hits, uniform within the group
-        forEachCellRow<D>(v.grid, v.cellStart, si.x, [&](std::uint32_t b, std::uint32_t e) {
+        forEachCellRow<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t b, std::uint32_t e) {
             for (std::uint32_t base = b; base < e; base += TPP) {
                 const std::uint32_t j = base + lane;
                 bool hit = false;
@@ -202,8 +236,12 @@ template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>&
         v.ctrl->faultSlot = int(v.slot[i] & ~kBoundaryBit);
         v.ctrl->faultValue = s.rho;
     }
-    // Verlet-skin rule: the cell list stays valid while no particle moved more than half the skin.
-    if (norm2(s.x - xyz<D>(v.xSort[i])) > v.step.skinHalf2) v.ctrl->needSort = 1;
+    // Verlet-skin rule: the cell list built at the last sort finds every pair within the reach while no
+    // particle is farther than half the skin from where it was sorted. The check runs at the end of a step, but
+    // the next step's force is evaluated after the next drift, so a margin of two steps' motion at the current
+    // velocity (2 dt |v|, which also covers an XSPH correction up to |v|) is kept in hand.
+    const float moved = sqrtf(norm2(s.x - xyz<D>(v.xSort[i]))) + 2.f * v.ctrl->dt * sqrtf(norm2(s.v));
+    if (moved > v.step.skinHalf) v.ctrl->needSort = 1;
 }
 
 #define SPH_FLUID_THREAD                                                                                       \
