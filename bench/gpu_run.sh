@@ -40,6 +40,13 @@ if has scale3d; then
   log scale3d
   $B/applications/sphBenchmark -mode scaling -dim 3 -seconds 1.0 2>&1 | tee "$OUTDIR/bench-3d.log"
 fi
+if has tune; then
+  log tune
+  for tpp in ${TPPS:-1 8}; do for r in 1 2; do
+    echo "2D TPP=$tpp R=$r: $(SPHFOAM_TPP=$tpp SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.000625 -seconds 0.5 | grep -E '^ +[0-9]')"
+    echo "3D TPP=$tpp R=$r: $(SPHFOAM_TPP=$tpp SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.5 | grep -E '^ +[0-9]')"
+  done; done 2>&1 | tee "$OUTDIR/tune.log"
+fi
 if has profile; then
   log profile
   M="--metrics gpu__time_duration.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__throughput.avg.pct_of_peak_sustained_elapsed,l1tex__throughput.avg.pct_of_peak_sustained_elapsed,dram__bytes.sum"

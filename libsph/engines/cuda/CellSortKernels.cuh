@@ -52,7 +52,9 @@ __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCe
 }
 
 __global__ void kSortDone(Control* c) {
-    if (!c->done && !c->fault) c->needSort = 0;
+    if (!c->needSort || c->done || c->fault) return;
+    c->needSort = 0;
+    c->sinceSort = 0.f;
 }
 
 template <class T>

@@ -35,9 +35,9 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     const double reach = std::max(s.params.kernel.radius, s.params.lj.r0);
     const double skin = s.verletSkin * reach;
     // Cells (reach + skin) / R wide with a stencil of R cells each way: pairs within reach now were within
-    // reach + skin at the last sort. R = 2 in 2D (fewer candidates); R = 1 in 3D, where R = 2 is also faster but
-    // its cell tables take the memory over 128 B per particle. SPHFOAM_CELLS_PER_REACH overrides.
-    v_.cellsPerReach = D == 2 ? 2 : 1;
+    // reach + skin at the last sort. R = 2: fewer candidates per particle (measured faster in 2D and 3D, NOTES.md).
+    // SPHFOAM_CELLS_PER_REACH=1 selects cells one reach wide (less cell-table memory).
+    v_.cellsPerReach = 2;
     if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::atoi(env) == 2 ? 2 : 1;
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
                                      (reach + skin) / v_.cellsPerReach);
@@ -78,9 +78,9 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     const std::size_t N = std::size_t(n), C = std::size_t(numCells_) + 1;
     SPH_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, scanTempBytes_, (std::uint32_t*)nullptr,
                                            (std::uint32_t*)nullptr, int(C)));
-    // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), xSort (16 B), and
-    // either the start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 120 B.
-    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 16 + 32) + 3 * C * 4 + scanTempBytes_ + sizeof(Control);
+    // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), and either the
+    // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 104 B, plus the cells.
+    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32) + 3 * C * 4 + scanTempBytes_ + sizeof(Control);
     std::size_t freeB = 0, totalB = 0;
     SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
     if (need > freeB)
@@ -102,7 +102,6 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     v_.slot = (std::uint32_t*)alloc(N * 4);
     v_.Ra = (float4*)alloc(N * 32);
     v_.Rb = v_.Ra + N;
-    v_.xSort = (float4*)alloc(N * 16);
     float4* extra = (float4*)alloc(N * 32);
     v_.A0 = leapfrog ? nullptr : extra;
     v_.V0 = leapfrog ? nullptr : extra + N;
@@ -147,7 +146,6 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     }
     const std::size_t N = ps.size();
     SPH_CUDA(cudaMemcpyAsync(v_.A, pinA_, N * 16, cudaMemcpyHostToDevice, stream_));
-    SPH_CUDA(cudaMemcpyAsync(v_.xSort, pinA_, N * 16, cudaMemcpyHostToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(v_.B, pinB_, N * 16, cudaMemcpyHostToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(v_.e, pinE_, N * 4, cudaMemcpyHostToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(v_.slot, pinSlot_, N * 4, cudaMemcpyHostToDevice, stream_));
@@ -200,7 +198,7 @@ template <int D> void CudaEngine<D>::enqueueSort() {
         kGather<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp1);
         kCopyBack<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmp1, a, nullptr);
     };
-    permute4(v_.A, v_.xSort);
+    permute4(v_.A, nullptr);
     permute4(v_.B, nullptr);
     permute1((std::uint32_t*)v_.e);
     permute1(v_.slot);
@@ -232,12 +230,14 @@ void CudaEngine<D>::enqueueStepWith() {
         kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 0, 0);
         kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
     } else {
         F::run(n_, stream_, v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
         kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
     }
     SPH_CUDA_LAUNCH("step kernels");
 }

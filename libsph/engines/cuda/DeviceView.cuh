@@ -22,6 +22,8 @@ struct Control {
     int faultSlot;       // the offending particle's slot
     float faultValue;
     unsigned dtMinBits;  // min over particles of the stable step, as float bits (positive floats order as uints)
+    unsigned maxMoveBits; // this step's largest particle displacement, as float bits
+    float sinceSort;     // m, sum of the per-step largest displacements since the last sort
     long long step;      // steps since the start of the run
     int stepsThisCall;
     int maxSteps;
@@ -48,7 +50,6 @@ template <int D> struct DeviceView {
     float4* RbOld;
     float4* A0;      // predictor-corrector: x, rho at the start of the step
     float4* V0;      // predictor-corrector: v, e at the start of the step
-    float4* xSort;   // positions at the last sort, for the skin test
     std::uint32_t* cellStart; // numCells + 1 entries
     std::uint32_t* cellCount;
     std::uint32_t* cellStartNew;

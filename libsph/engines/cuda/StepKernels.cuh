@@ -236,12 +236,26 @@ template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>&
         v.ctrl->faultSlot = int(v.slot[i] & ~kBoundaryBit);
         v.ctrl->faultValue = s.rho;
     }
-    // Verlet-skin rule: the cell list built at the last sort finds every pair within the reach while no
-    // particle is farther than half the skin from where it was sorted. The check runs at the end of a step, but
-    // the next step's force is evaluated after the next drift, so a margin of two steps' motion at the current
-    // velocity (2 dt |v|, which also covers an XSPH correction up to |v|) is kept in hand.
-    const float moved = sqrtf(norm2(s.x - xyz<D>(v.xSort[i]))) + 2.f * v.ctrl->dt * sqrtf(norm2(s.v));
-    if (moved > v.step.skinHalf) v.ctrl->needSort = 1;
+}
+
+// The largest distance any particle moved in this step, for the Verlet-skin rule (kSkinCheck). A warp's
+// active lanes reduce first so that only one atomic per warp reaches the control block.
+__device__ __forceinline__ void reportMove(Control* c, float distance) {
+    const unsigned mask = __activemask();
+    const unsigned m = __reduce_max_sync(mask, __float_as_uint(distance)); // distances >= 0 order as uints
+    if ((threadIdx.x & 31) == unsigned(__ffs(mask) - 1)) atomicMax(&c->maxMoveBits, m);
+}
+
+// One thread, at the end of every step. Verlet-skin rule: the cell list of the last sort finds every pair
+// within the reach as long as no particle is farther than half the skin from where it was sorted. The sum of
+// the per-step maximum displacements bounds that distance; since the next force is evaluated after the next
+// step's motion, a re-sort is asked for once the sum plus two steps of the current maximum would exceed it.
+__global__ void kSkinCheck(Control* c, float skinHalf) {
+    if (c->done | c->fault | c->needSort) return;
+    const float m = __uint_as_float(c->maxMoveBits);
+    c->maxMoveBits = 0u;
+    c->sinceSort += m;
+    if (c->sinceSort + 2.f * m > skinHalf) c->needSort = 1;
 }
 
 #define SPH_FLUID_THREAD                                                                                       \
@@ -262,12 +276,17 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     SPH_FLUID_THREAD
     float4 a0 = v.A0[i], v0 = v.V0[i];
     Kinematics<D, float> s0{xyz<D>(a0), xyz<D>(v0), a0.w, v0.w};
-    storeState(v, i, pcCorrect(s0, xyz<D>(v.B[i]), loadRates<D>(v.Ra[i], v.Rb[i]), dt), true);
+    Kinematics<D, float> s = pcCorrect(s0, xyz<D>(v.B[i]), loadRates<D>(v.Ra[i], v.Rb[i]), dt);
+    storeState(v, i, s, true);
+    reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
 }
 
 template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
-    storeState(v, i, leapfrogDriftPredict(loadState(v, i), loadRates<D>(v.RaOld[i], v.RbOld[i]), dt), false);
+    Kinematics<D, float> s0 = loadState(v, i);
+    Kinematics<D, float> s = leapfrogDriftPredict(s0, loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
+    storeState(v, i, s, false);
+    reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
 }
 
 template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
