@@ -21,6 +21,8 @@ struct TransportProperties {
     double c0Factor = 200;         // -, used only when neither c0 nor B is given
     double alpha = 0.01;           // -, artificial viscosity
     double beta = 0;               // -, artificial viscosity
+    ViscosityModel viscosityModel = ViscosityModel::artificial; // artificial (alpha, beta) | laminar (nu)
+    double nu = 1e-6;              // m^2/s, kinematic viscosity of the laminar model (water: 1e-6)
 };
 
 // constant/g
@@ -44,6 +46,11 @@ struct ControlDict {
     double writeInterval = 0;    // s of simulated time between writes
     WriteFormat writeFormat = WriteFormat::binary;
     std::optional<long> maxSteps; // -, optional hard limit on steps in this run
+    // Numerical fault detection and the out-of-domain limit (docs/RELIABILITY.md).
+    double rhoMinFactor = 0.5;   // -, a fluid density below rhoMinFactor * rho0 is a fault, in (0, 1)
+    double rhoMaxFactor = 2.0;   // -, a fluid density above rhoMaxFactor * rho0 is a fault, > 1
+    double minDeltaT = 1e-9;     // s, a time step below this is a fault (must not exceed deltaT)
+    double maxOutOfDomainFraction = 0.01; // -, stop when more of the initial fluid than this has left the domain
 };
 
 enum class NeighbourSearch { cellList, allPairs };
@@ -60,6 +67,9 @@ struct SphSchemes {
     int ljP2 = 4;                // -
     std::optional<double> ljR0;  // m; default: dx
     double verletSkin = 0.1;     // -, GPU neighbour skin as a fraction of the kernel radius
+    BoundaryType boundaryType = BoundaryType::lennardJones; // boundaryForce.type
+    DensityDiffusionType densityDiffusion = DensityDiffusionType::none;
+    double densityDiffusionDelta = 0.1; // -, delta of the density diffusion term
 };
 
 struct Box {

@@ -7,7 +7,7 @@ namespace fs = std::filesystem;
 
 TransportProperties readTransportProperties(const fs::path& caseDir) {
     Dictionary d = Dictionary::load(caseDir / "constant" / "transportProperties");
-    d.allowKeys({"rho0", "gamma", "c0", "B", "c0Factor", "alpha", "beta"});
+    d.allowKeys({"rho0", "gamma", "c0", "B", "c0Factor", "alpha", "beta", "viscosityModel", "nu"});
     TransportProperties t;
     t.rho0 = d.number("rho0", Range::positive());
     t.gamma = d.number("gamma", t.gamma, Range::atLeast(1));
@@ -21,6 +21,9 @@ TransportProperties readTransportProperties(const fs::path& caseDir) {
     t.c0Factor = d.number("c0Factor", t.c0Factor, Range::positive());
     t.alpha = d.number("alpha", t.alpha, Range::nonNegative());
     t.beta = d.number("beta", t.beta, Range::nonNegative());
+    t.viscosityModel = d.choice("viscosityModel", t.viscosityModel,
+                                {{"artificial", ViscosityModel::artificial}, {"laminar", ViscosityModel::laminar}});
+    t.nu = d.number("nu", t.nu, Range::nonNegative());
     d.finish();
     return t;
 }
@@ -38,7 +41,8 @@ Gravity readGravity(const fs::path& caseDir) {
 ControlDict readControlDict(const fs::path& caseDir) {
     Dictionary d = Dictionary::load(caseDir / "system" / "controlDict");
     d.allowKeys({"engine", "startFrom", "endTime", "deltaT", "adjustTimeStep", "maxCo", "maxDeltaT",
-                 "writeInterval", "writeFormat", "maxSteps"});
+                 "writeInterval", "writeFormat", "maxSteps", "rhoMinFactor", "rhoMaxFactor", "minDeltaT",
+                 "maxOutOfDomainFraction"});
     ControlDict c;
     c.engine = d.choice(
         "engine", c.engine,
@@ -54,13 +58,21 @@ ControlDict readControlDict(const fs::path& caseDir) {
     c.writeFormat = d.choice("writeFormat", c.writeFormat,
                              {{"binary", WriteFormat::binary}, {"ascii", WriteFormat::ascii}});
     c.maxSteps = d.optionalInteger("maxSteps", Range::positive());
+    c.rhoMinFactor = d.number("rhoMinFactor", c.rhoMinFactor, Range{0, 1, true, true, true, true});
+    c.rhoMaxFactor = d.number("rhoMaxFactor", c.rhoMaxFactor, Range{1, 0, true, false, true, false});
+    c.minDeltaT = d.number("minDeltaT", c.minDeltaT, Range::positive());
+    if (c.minDeltaT > c.deltaT)
+        throw d.error(d.has("minDeltaT") ? "minDeltaT" : "deltaT",
+                      "minDeltaT must not exceed deltaT (the first step would already be a fault)");
+    c.maxOutOfDomainFraction = d.number("maxOutOfDomainFraction", c.maxOutOfDomainFraction, Range::closed(0, 1));
     d.finish();
     return c;
 }
 
 SphSchemes readSphSchemes(const fs::path& caseDir) {
     Dictionary d = Dictionary::load(caseDir / "system" / "sphSchemes");
-    d.allowKeys({"kernel", "hOverDx", "neighbourSearch", "integrator", "xsph", "boundaryForce", "gpu"});
+    d.allowKeys({"kernel", "hOverDx", "neighbourSearch", "integrator", "xsph", "boundaryForce", "gpu",
+                 "densityDiffusion"});
     SphSchemes s;
     s.kernel = d.choice("kernel", s.kernel,
                         {{"gaussian", KernelType::gaussian},
@@ -73,7 +85,9 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
                  {{"cellList", NeighbourSearch::cellList}, {"allPairs", NeighbourSearch::allPairs}});
     s.integrator = d.choice(
         "integrator", s.integrator,
-        {{"predictorCorrector", IntegratorType::predictorCorrector}, {"leapfrog", IntegratorType::leapfrog}});
+        {{"predictorCorrector", IntegratorType::predictorCorrector},
+         {"leapfrog", IntegratorType::leapfrog},
+         {"symplectic", IntegratorType::symplectic}});
 
     Dictionary xsph = d.subDict("xsph");
     xsph.allowKeys({"epsilon"});
@@ -82,10 +96,10 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
 
     Dictionary bf = d.subDict("boundaryForce");
     bf.allowKeys({"type", "D", "p1", "p2", "r0"});
-    // Only one boundary force exists; the key is there so a case states which one it relies on.
-    enum class BoundaryForceType { lennardJones };
-    (void)bf.choice("type", BoundaryForceType::lennardJones,
-                    {{"lennardJones", BoundaryForceType::lennardJones}});
+    // lennardJones (Monaghan 1994) or dynamic boundary particles (DBC, Crespo et al. 2007); D, p1, p2, r0 are
+    // read (and checked) either way, and used only by lennardJones.
+    s.boundaryType = bf.choice("type", s.boundaryType,
+                               {{"lennardJones", BoundaryType::lennardJones}, {"dynamic", BoundaryType::dynamic}});
     s.ljD = bf.number("D", s.ljD, Range::nonNegative());
     // The upper bound only keeps the exponents in an int; physical choices are (12, 4) or (4, 2).
     s.ljP1 = static_cast<int>(bf.integer("p1", s.ljP1, Range::leftOpen(0, 1000)));
@@ -98,6 +112,15 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
     }
     s.ljR0 = bf.optionalNumber("r0", Range::positive());
     bf.finish();
+
+    Dictionary dd = d.subDict("densityDiffusion");
+    dd.allowKeys({"type", "delta"});
+    s.densityDiffusion = dd.choice("type", s.densityDiffusion,
+                                   {{"none", DensityDiffusionType::none},
+                                    {"molteni2009", DensityDiffusionType::molteni2009},
+                                    {"fourtakas2019", DensityDiffusionType::fourtakas2019}});
+    s.densityDiffusionDelta = dd.number("delta", s.densityDiffusionDelta, Range::closed(0, 1));
+    dd.finish();
 
     Dictionary gpu = d.subDict("gpu");
     gpu.allowKeys({"verletSkin"});

@@ -54,6 +54,7 @@ void writeFileAtomically(const std::filesystem::path& target, const std::functio
     os.open(tmp, binary ? std::ios::out | std::ios::trunc | std::ios::binary : std::ios::out | std::ios::trunc);
     if (!os) fail(target, tmp, errnoText(errno));
 
+    errno = 0;
     try {
         write(os);
     } catch (...) {
@@ -63,6 +64,9 @@ void writeFileAtomically(const std::filesystem::path& target, const std::functio
         fs::remove(tmp, ec);
         throw;
     }
+    // A write(2) that failed while the writer filled the stream (a full disk, usually) left failbit and its
+    // errno: report that, before the flush below can overwrite errno.
+    if (!os) fail(target, tmp, errnoText(errno));
     errno = 0;
     os.flush();
     if (!os) fail(target, tmp, errnoText(errno));

@@ -45,7 +45,9 @@ template <int D>
 void NeighbourList<D>::buildCellList(const std::array<const double*, D>& x, std::size_t n, double radius,
                                      const double* domainMin, const double* domainMax) {
     if (n >= (1ull << 32)) throw Error("neighbour list: more than 2^32 particles");
-    CellGrid<D, double> grid = makeCellGrid<D, double>(domainMin, domainMax, radius);
+    // Cells a hair wider than the radius: with cells exactly one radius wide, a pair one rounding inside the
+    // radius across two cell edges can bin two cells apart and be lost.
+    CellGrid<D, double> grid = makeCellGrid<D, double>(domainMin, domainMax, radius * (1 + 1e-9));
     const std::size_t nc = std::size_t(grid.numCells());
     // Counting sort of particle indices by cell: O(N + cells), stable, so cells list particles in index order.
     cellOfParticle_.resize(n);

@@ -10,6 +10,21 @@
 //                mu_ij = h v_ij . r_ij / (r_ij^2 + eta^2)                                      (eq. 2.4)
 //   XSPH         d x_i/dt = v_i + eps sum_j (m_j / rho_ij) v_ji W_ij                           (eq. 2.6)
 // with rho_ij and c_ij the pair averages.
+//
+// Options beside Monaghan 1994 (SphParams::densityDiffusion, SphParams::viscosity), all fluid-fluid only:
+//   density diffusion, Molteni & Colagrossi 2009 (Comput. Phys. Commun. 180:861, their diffusive continuity
+//   equation; equation number not re-checked here):
+//     d rho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (r_ji . grad_i W_ij) / |r_ij|^2  m_j / rho_j
+//   density diffusion, Fourtakas et al. 2019 (Comput. Fluids 190:346, their density diffusion
+//   term, DualSPHysics' DDT type 2; equation number not re-checked here):
+//     the same with rho_j - rho_i replaced by the total minus the hydrostatic density difference,
+//     rho_ji^T - rho_ji^H, rho_ji^H from the Tait equation with the hydrostatic pressure difference
+//     P_j^H - P_i^H = rho0 g . r_ji (see densityDiffusionPair for how rho_ji^H is evaluated);
+//   laminar viscosity, Lo & Shao 2002 (Appl. Ocean Res. 24:275) after Morris et al. 1997
+//     (J. Comput. Phys. 136:214), as in DualSPHysics (Crespo et al. 2015, Comput. Phys. Commun. 187:204):
+//     d v_i/dt += sum_j m_j 4 nu0 (r_ij . grad_i W_ij) / ((rho_i + rho_j)(r_ij^2 + eta^2)) v_ij
+//     with its dissipation -1/2 of that times v_ij added to de_i/dt, so that E = sum m (v^2/2 + e) is kept;
+//     it replaces Pi_ij.
 #include "physics/SphParams.hpp"
 
 namespace sph {
@@ -54,20 +69,46 @@ SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, 
     return {x, v, rho, pressureOverRho2(prm.eos, rho), m};
 }
 
+// The density-diffusion rate that j adds to i. With grad_i W_ij = F r_ij, (r_ji . grad_i W_ij) / |r_ij|^2 = -F
+// exactly, so the term needs no eta^2 and is finite at r -> 0.
+// Fourtakas et al. 2019 evaluate rho_ji^H = rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1], the Tait density
+// difference about rho0 (P_i = 0). Here it is evaluated about i's own pressure P_i = P(rho_i):
+//   rho_ji^H = rho(P_i + rho0 g . r_ji) - rho_i,   so   rho_ji^T - rho_ji^H = rho_j - rho(P_i + rho0 g . r_ji),
+// which agrees with the paper to first order in the pressure difference and vanishes to round-off for any
+// hydrostatic profile P = P_ref + rho0 g . (x - x_ref) (the seeder's hydrostatic start), at all depths.
+template <int D, class T>
+SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>& a, const FluidState<D, T>& b,
+                              const Vec<D, T>& rij, T F) {
+    T drho;
+    if (prm.densityDiffusion == DensityDiffusionType::fourtakas2019) {
+        T pHj = taitPressure(prm.eos, a.rho) - prm.eos.rho0 * dot(prm.g, rij); // P_i + rho0 g . r_ji
+        pHj = pHj > -prm.eos.B ? pHj : -prm.eos.B;                             // keeps (1 + P/B) >= 0
+        drho = b.rho - taitDensity(prm.eos, pHj);
+    } else {
+        drho = b.rho - a.rho;
+    }
+    return -T(2) * prm.delta * prm.kernel.h * prm.eos.c0 * drho * F * (b.m / b.rho);
+}
+
+// fluidFluid is false when b is a dynamic boundary particle (DBC): then the XSPH and the density diffusion,
+// which are fluid-fluid terms, are left out; pressure, viscosity and continuity act as between fluid particles.
 template <int D, class T>
 SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, T>& a,
                                 const FluidState<D, T>& b, const Vec<D, T>& rij, T r2,
-                                ParticleRates<D, T>& out) {
+                                ParticleRates<D, T>& out, bool fluidFluid = true) {
     KernelValue<T> kv = evalKernel(prm.kernel, r2);
     if (kv.F == T(0) && kv.W == T(0)) return;
     Vec<D, T> vij = a.v - b.v;
     T vr = dot(vij, rij);
     T invRhoij = T(2) / (a.rho + b.rho);
     T pi = T(0);
+    const bool laminar = prm.viscosity == ViscosityModel::laminar;
     if (vr < T(0)) {
         T mu = prm.kernel.h * vr / (r2 + prm.eta2);
-        T cij = T(0.5) * (taitSoundSpeed(prm.eos, a.rho) + taitSoundSpeed(prm.eos, b.rho));
-        pi = (-prm.alpha * cij * mu + prm.beta * mu * mu) * invRhoij;
+        if (!laminar) {
+            T cij = T(0.5) * (taitSoundSpeed(prm.eos, a.rho) + taitSoundSpeed(prm.eos, b.rho));
+            pi = (-prm.alpha * cij * mu + prm.beta * mu * mu) * invRhoij;
+        }
         T amu = -mu;
         out.maxMu = amu > out.maxMu ? amu : out.maxMu;
     }
@@ -77,7 +118,14 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
     out.dvdt -= (mF * pterm) * rij;
     out.drhodt += mF * vr;
     out.dedt += T(0.5) * mF * pterm * vr;
-    out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
+    if (fluidFluid) out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
+    if (laminar) {
+        // r_ij . grad_i W_ij = F r^2; 4 / (rho_i + rho_j) = 2 invRhoij
+        T visc = T(2) * mF * prm.nu0 * invRhoij * r2 / (r2 + prm.eta2);
+        out.dvdt += visc * vij;
+        out.dedt -= T(0.5) * visc * dot(vij, vij);
+    }
+    if (fluidFluid && prm.densityDiffusion != DensityDiffusionType::none) out.drhodt += densityDiffusionPair(prm, a, b, rij, kv.F);
 }
 
 } // namespace sph

@@ -5,7 +5,7 @@
 
 namespace sph {
 
-enum class IntegratorType { predictorCorrector, leapfrog };
+enum class IntegratorType { predictorCorrector, leapfrog, symplectic };
 
 // The integrated per-particle state.
 template <int D, class T> struct Kinematics {
@@ -33,6 +33,29 @@ SPH_HD Kinematics<D, T> pcCorrect(const Kinematics<D, T>& s0, const Vec<D, T>& v
             s0.e + dt * rHalf.dedt};
 }
 
+// Symplectic position-Verlet scheme of DualSPHysics (Crespo et al. 2015, Comput. Phys. Commun. 187:204,
+// eq. 30-33; after Parshikov et al. 2000 and Leimkuhler et al. 1996). Two rate evaluations per step and the
+// start-of-step state kept, the data flow of the predictor-corrector:
+//   predict: x_{n+1/2} = x_n + dt/2 v_n,  v_{n+1/2} = v_n + dt/2 a_n,  rho_{n+1/2} = rho_n + dt/2 D_n,
+//            e_{n+1/2} = e_n + dt/2 (de/dt)_n
+template <int D, class T>
+SPH_HD Kinematics<D, T> symplecticPredict(const Kinematics<D, T>& s0, const ParticleRates<D, T>& r, T dt) {
+    T hdt = T(0.5) * dt;
+    return {s0.x + hdt * s0.v, s0.v + hdt * r.dvdt, s0.rho + hdt * r.drhodt, s0.e + hdt * r.dedt};
+}
+//   correct: v_{n+1} = v_n + dt a_{n+1/2},  x_{n+1} = x_n + dt (v_n + v_{n+1}) / 2  (+ dt xsph_{n+1/2}),
+//            rho_{n+1} = rho_n (2 - eps) / (2 + eps),  eps = -(D_{n+1/2} / rho_{n+1/2}) dt,
+//            e_{n+1} = e_n + dt (de/dt)_{n+1/2}
+// sHalf is the predicted state the rates rHalf were evaluated at (only its density is used).
+template <int D, class T>
+SPH_HD Kinematics<D, T> symplecticCorrect(const Kinematics<D, T>& s0, const Kinematics<D, T>& sHalf,
+                                          const ParticleRates<D, T>& rHalf, T dt) {
+    Vec<D, T> v1 = s0.v + dt * rHalf.dvdt;
+    T eps = -(rHalf.drhodt / sHalf.rho) * dt;
+    return {s0.x + (T(0.5) * dt) * (s0.v + v1) + dt * rHalf.xsph, v1, s0.rho * (T(2) - eps) / (T(2) + eps),
+            s0.e + dt * rHalf.dedt};
+}
+
 // Leapfrog in velocity-Verlet (kick-drift-kick) form with one rate evaluation per step (Monaghan 2005,
 // Rep. Prog. Phys. 68:1703, sec. 9.1): the rates at n+1 are evaluated with the velocity and density predicted
 // to n+1, then the closing half kick replaces the predicted half of the update.
@@ -51,15 +74,31 @@ SPH_HD Kinematics<D, T> leapfrogCorrect(const Kinematics<D, T>& sPred, const Par
             sPred.e + hdt * (rn1.dedt - rn.dedt)};
 }
 
+// DBC (Crespo et al. 2007): a dynamic boundary particle is advanced by the fluid's scheme with rates that hold
+// only d rho/dt; this keeps its position, velocity and energy exactly (`fixed`) and takes only the density,
+// floored at rho0 as DualSPHysics does so that a boundary never sucks fluid in.
+template <int D, class T>
+SPH_HD Kinematics<D, T> boundaryDensityOnly(const Kinematics<D, T>& fixed, const Kinematics<D, T>& advanced, T rho0) {
+    return {fixed.x, fixed.v, advanced.rho < rho0 ? rho0 : advanced.rho, fixed.e};
+}
+
 // Largest stable step for one particle (Monaghan & Kos 1999, J. Waterw. Port Coastal Ocean Eng. 125:145, eq. 9-10):
 //   dt_f = sqrt(h / |a_i|),  dt_cv = h / (c_i + 0.6 (alpha c_i + beta max_j mu_ij)).
 // The global step is CFL * min_i min(dt_f, dt_cv).
+// With the laminar viscosity the artificial terms are off: dt_cv = h / (c_i + max_j mu_ij) (the DualSPHysics
+// form, Crespo et al. 2015) and the viscous
+// diffusion limit dt_nu = 0.125 h^2 / nu0 (Morris et al. 1997, J. Comput. Phys. 136:214) is added.
 template <int D, class T>
 SPH_HD T particleStableDt(const SphParams<D, T>& prm, T c, const Vec<D, T>& a, T maxMu) {
     T h = prm.kernel.h;
     T a2 = norm2(a);
     T dtf = a2 > T(0) ? sqrt(h / sqrt(a2)) : T(1e30);
-    T dtcv = h / (c + T(0.6) * (prm.alpha * c + prm.beta * maxMu));
+    const bool laminar = prm.viscosity == ViscosityModel::laminar;
+    T dtcv = laminar ? h / (c + maxMu) : h / (c + T(0.6) * (prm.alpha * c + prm.beta * maxMu));
+    if (laminar && prm.nu0 > T(0)) {
+        T dtnu = T(0.125) * h * h / prm.nu0;
+        dtcv = dtnu < dtcv ? dtnu : dtcv;
+    }
     return dtf < dtcv ? dtf : dtcv;
 }
 

@@ -62,16 +62,19 @@ template <class T> struct KernelValue {
     T F;
 };
 
+// Each kernel cuts at r2 >= radius^2, the same test (and the same rounding) as the pair loops and the neighbour
+// search, so W = F = 0 at and beyond the support radius for every h; a test on q alone can round below the
+// cut (q2 = r2 / h^2 < 9 for r2 = (3h)^2) and leave the truncated Gaussian's sigma e^-9 at r = radius.
 template <class T> SPH_HD KernelValue<T> gaussianKernel(const KernelParams<T>& k, T r2) {
+    if (r2 >= k.radius * k.radius) return {T(0), T(0)};
     T q2 = r2 * k.invH2;
-    if (q2 >= T(9)) return {T(0), T(0)};
     T w = k.sigma * exp(-q2);
     return {w, T(-2) * w * k.invH2}; // dW/dr / r = -2 W / h^2
 }
 
 template <class T> SPH_HD KernelValue<T> wendlandC2Kernel(const KernelParams<T>& k, T r2) {
     T q = sqrt(r2 * k.invH2);
-    if (q >= T(2)) return {T(0), T(0)};
+    if (q >= T(2) || r2 >= k.radius * k.radius) return {T(0), T(0)};
     T a = T(1) - T(0.5) * q;
     T a3 = a * a * a;
     // W = sigma (1 - q/2)^4 (2q + 1);  dW/dq = -5 sigma q (1 - q/2)^3
@@ -80,7 +83,7 @@ template <class T> SPH_HD KernelValue<T> wendlandC2Kernel(const KernelParams<T>&
 
 template <class T> SPH_HD KernelValue<T> cubicSplineKernel(const KernelParams<T>& k, T r2) {
     T q = sqrt(r2 * k.invH2);
-    if (q >= T(2)) return {T(0), T(0)};
+    if (q >= T(2) || r2 >= k.radius * k.radius) return {T(0), T(0)};
     if (q < T(1)) {
         T w = T(1) - T(1.5) * q * q + T(0.75) * q * q * q;
         return {k.sigma * w, k.sigma * (T(-3) + T(2.25) * q) * k.invH2};

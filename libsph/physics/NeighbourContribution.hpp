@@ -7,17 +7,33 @@
 namespace sph {
 
 // Boundary particles of Monaghan 1994 act on the fluid only through the Lennard-Jones repulsion; they carry
-// no SPH density or pressure.
+// no SPH density or pressure. Dynamic boundary particles (DBC, Crespo et al. 2007) act on fluid particle i as
+// fluid particles at rest do, through the pressure of their own density (Tait), the viscosity and the
+// continuity term; the fluid-only terms (XSPH, density diffusion) leave them out.
 template <int D, class T>
 SPH_HD void accumulateNeighbour(const SphParams<D, T>& prm, const FluidState<D, T>& si, const FluidState<D, T>& sj,
                                 bool jIsBoundary, ParticleRates<D, T>& out) {
     Vec<D, T> rij = si.x - sj.x;
     T r2 = norm2(rij);
-    if (jIsBoundary) {
+    if (jIsBoundary && prm.boundary == BoundaryType::lennardJones) {
         accumulateBoundaryPair(prm.lj, rij, r2, out.dvdt);
     } else if (r2 < prm.kernel.radius * prm.kernel.radius) {
-        accumulateFluidPair(prm, si, sj, rij, r2, out);
+        accumulateFluidPair(prm, si, sj, rij, r2, out, !jIsBoundary);
     }
+}
+
+// DBC: the density rate of a dynamic boundary particle i, by the continuity equation over its fluid neighbours
+// only (Crespo et al. 2007; boundary-boundary pairs do not interact, as in DualSPHysics):
+//   d rho_i/dt = sum_{j fluid} m_j v_ij . grad_i W_ij.
+template <int D, class T>
+SPH_HD void accumulateBoundaryDensity(const SphParams<D, T>& prm, const FluidState<D, T>& si,
+                                      const FluidState<D, T>& sj, bool jIsBoundary, ParticleRates<D, T>& out) {
+    if (jIsBoundary) return;
+    Vec<D, T> rij = si.x - sj.x;
+    T r2 = norm2(rij);
+    if (!(r2 < prm.kernel.radius * prm.kernel.radius)) return;
+    KernelValue<T> kv = evalKernel(prm.kernel, r2);
+    out.drhodt += sj.m * kv.F * dot(si.v - sj.v, rij);
 }
 
 // Body force, added once per particle after the neighbour sum.

@@ -15,6 +15,16 @@ template <class T> struct LennardJonesParams {
     T r0; // m, usually the initial fluid spacing
 };
 
+// Density diffusion (delta-SPH) in the continuity equation; see FluidPair.hpp for the terms.
+enum class DensityDiffusionType { none, molteni2009, fourtakas2019 };
+// Viscosity of the momentum equation: Monaghan's artificial viscosity Pi_ij, or the laminar viscous term of
+// Lo & Shao 2002 / Morris et al. 1997 with a physical kinematic viscosity nu0 (Pi_ij then off).
+enum class ViscosityModel { artificial, laminar };
+// How boundary particles act: the Lennard-Jones repulsion of Monaghan 1994, or dynamic boundary particles
+// (DBC, Crespo et al. 2007, Comput. Mater. Contin. 5:173) that carry a density and act through the SPH terms.
+enum class BoundaryType { lennardJones, dynamic };
+
+// The fields with initialisers are the options added beside Monaghan 1994; their defaults reproduce it.
 template <int D, class T> struct SphParams {
     KernelParams<T> kernel;
     TaitParams<T> eos;
@@ -24,6 +34,11 @@ template <int D, class T> struct SphParams {
     T xsphEps;  // XSPH epsilon (Monaghan 1989; 1994 eq. 2.6)
     LennardJonesParams<T> lj;
     Vec<D, T> g; // m/s^2
+    DensityDiffusionType densityDiffusion = DensityDiffusionType::none;
+    T delta = T(0.1);  // -, density diffusion coefficient (Molteni & Colagrossi 2009 use 0.1)
+    ViscosityModel viscosity = ViscosityModel::artificial;
+    T nu0 = T(1e-6);   // m^2/s, kinematic viscosity of the laminar model
+    BoundaryType boundary = BoundaryType::lennardJones;
 };
 
 } // namespace sph

@@ -1,5 +1,6 @@
 #include "run/CaseSetup.hpp"
 #include "case/CaseReaders.hpp"
+#include "case/PhysicsOptions.hpp"
 #include "case/ResolveTait.hpp"
 #include "core/Error.hpp"
 #include "seed/Seeder.hpp"
@@ -35,12 +36,16 @@ template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& di
     p.lj.p2 = dicts.schemes.ljP2;
     p.lj.r0 = dicts.schemes.ljR0 ? *dicts.schemes.ljR0 : meta.dx;
     for (int k = 0; k < D; ++k) p.g[k] = g[k];
+    applyPhysicsOptions(p, dicts.schemes, dicts.transport); // density diffusion, laminar viscosity, DBC
     s.integrator = dicts.schemes.integrator;
     s.neighbourSearch = dicts.schemes.neighbourSearch;
     s.adjustTimeStep = dicts.control.adjustTimeStep;
     s.maxCo = dicts.control.maxCo;
     s.deltaT = dicts.control.deltaT;
     s.maxDeltaT = dicts.control.maxDeltaT;
+    s.minDeltaT = dicts.control.minDeltaT;
+    s.rhoMinFactor = dicts.control.rhoMinFactor;
+    s.rhoMaxFactor = dicts.control.rhoMaxFactor;
     s.verletSkin = dicts.schemes.verletSkin;
     s.meta = meta;
     return s;

@@ -1,16 +1,24 @@
 #include "run/Solver.hpp"
 #include "core/Error.hpp"
 #include "engines/Engine.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/StateFile.hpp"
 #include "io/TimeDirectories.hpp"
 #include "io/VtkWriter.hpp"
+#include "neighbours/NeighbourList.hpp"
 #include "run/CaseSetup.hpp"
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <future>
+#include <limits>
 #include <optional>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
+#include <signal.h>
 
 namespace sph {
 
@@ -19,6 +27,46 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Set by the SIGINT/SIGTERM handler (or requestSolverStop); the time loop polls it between advance chunks.
+// A lock-free atomic is async-signal-safe.
+std::atomic<int> gStopSignal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void onStopSignal(int sig) { gStopSignal.store(sig, std::memory_order_relaxed); }
+
+std::string signalName(int sig) {
+    return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : fmt::format("signal {}", sig);
+}
+
+// Installs the stop handler for SIGINT and SIGTERM for the lifetime of the object and restores the previous
+// handlers after. SA_RESETHAND: a second signal gets the default action, so a second Ctrl-C still kills a run
+// that hangs in a write. SA_RESTART: interrupted file writes are resumed rather than failed.
+class StopSignalGuard {
+  public:
+    explicit StopSignalGuard(bool install) : installed_(install) {
+        if (!installed_) return;
+        struct sigaction sa {};
+        sa.sa_handler = onStopSignal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESTART | SA_RESETHAND;
+        sigaction(SIGINT, &sa, &oldInt_);
+        sigaction(SIGTERM, &sa, &oldTerm_);
+    }
+    ~StopSignalGuard() {
+        if (installed_) {
+            sigaction(SIGINT, &oldInt_, nullptr);
+            sigaction(SIGTERM, &oldTerm_, nullptr);
+        }
+        gStopSignal.store(0); // a request is consumed by the run it stopped (or that ended anyway)
+    }
+    StopSignalGuard(const StopSignalGuard&) = delete;
+    StopSignalGuard& operator=(const StopSignalGuard&) = delete;
+
+  private:
+    bool installed_;
+    struct sigaction oldInt_ {}, oldTerm_ {};
+};
 
 struct StartPoint {
     fs::path stateFile;
@@ -70,40 +118,85 @@ template <int D> class TimeLoop {
 
         const auto& cd = dicts_.control;
         long stepsLeft = cd.maxSteps ? *cd.maxSteps : std::numeric_limits<long>::max();
+        countInitialFluid(ps);
+        lastGood_ = ps; // the start state: on disk as the start time directory
+        lastGoodTs_ = ts;
         auto loopStart = Clock::now();
         long stepsDone = 0;
         double simStart = ts.time;
+        long chunkSteps = std::max<long>(1, opt_.chunkSteps);
         while (ts.time < cd.endTime - 1e-12 && stepsLeft > 0) {
             double next = std::min(cd.endTime, (std::floor(ts.time / cd.writeInterval + 1e-9) + 1) * cd.writeInterval);
+            // Advance toward the next write time in chunks, so a stop request is seen quickly: the first of
+            // chunkSteps steps, the following sized from the measured step time to take about chunkSeconds of
+            // wall time (at most maxChunkSteps, so a fast GPU engine is not held back by per-call overhead).
+            // The chunks change nothing in the result: the engine's target stays the write time.
             auto w0 = Clock::now();
-            AdvanceResult r = engine->advance(next, stepsLeft);
-            double advanceSeconds = seconds(w0);
-            stepsLeft -= r.steps;
-            stepsDone += r.steps;
-            engine->getState(ps, ts);
-            if (r.fault) {
-                finishPendingWrite();
-                fmt::print(log_, "\n--> numerical fault at step {} (time {:.6g} s): {}\n", ts.step, ts.time,
-                           r.faultMessage);
-                throw Error(fmt::format("numerical fault at step {}, time {:.6g} s: {}; the last good state is "
-                                        "the latest time directory",
-                                        ts.step, ts.time, r.faultMessage));
+            AdvanceResult r;
+            long intervalSteps = 0;
+            bool interrupted = false;
+            for (;;) {
+                const long chunk = std::min(stepsLeft, chunkSteps);
+                auto c0 = Clock::now();
+                r = engine->advance(next, chunk);
+                const double chunkWall = seconds(c0);
+                stepsLeft -= r.steps;
+                intervalSteps += r.steps;
+                if (r.fault || r.steps < chunk || stepsLeft <= 0) break; // fault, landed on next, or budget spent
+                if (gStopSignal.load(std::memory_order_relaxed) != 0) {
+                    interrupted = true;
+                    break;
+                }
+                if (r.steps > 0 && chunkWall > 0) {
+                    const double perStep = chunkWall / double(r.steps);
+                    const double want = std::min(opt_.chunkSeconds / perStep, double(std::max<long>(1, opt_.maxChunkSteps)));
+                    chunkSteps = std::max<long>(1, long(want));
+                }
             }
+            double advanceSeconds = seconds(w0);
+            stepsDone += intervalSteps;
+            engine->getState(ps, ts);
+            if (r.fault) handleFault(ps, ts, r); // throws
+            const std::size_t removed = removeOutOfDomain(ps, ts);
+            if (removed > 0) engine->setState(ps, ts); // only then: setState resets engine-held rates
+            const bool tooMany = double(removedTotal_) > cd.maxOutOfDomainFraction * double(initialFluid_);
+            const int sig = gStopSignal.load(std::memory_order_relaxed);
             // The files are written by a background task while the engine goes on to the next write time; the
-            // previous write must have finished (and its errors surface) first.
+            // previous write must have finished (and its errors surface) first. A write before stopping is
+            // waited for, so it is complete (or its error reported) before the run ends.
             finishPendingWrite();
             pending_ = std::async(std::launch::async, [this, snapshot = ps, ts, &series] { writeTime(snapshot, ts, series); });
+            if (tooMany || sig != 0) finishPendingWrite();
+            lastGood_ = ps;
+            lastGoodTs_ = ts;
             double wall = seconds(loopStart);
-            double rate = advanceSeconds > 0 ? double(r.steps) * double(ps.size()) / advanceSeconds : 0;
+            double rate = advanceSeconds > 0 ? double(intervalSteps) * double(ps.size()) / advanceSeconds : 0;
             double frac = (ts.time - simStart) / std::max(1e-300, cd.endTime - simStart);
             double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
             Diagnostics dg = computeDiagnostics(ps, settings_.params.g);
             fmt::print(log_, "Time = {}\n", timeName(ts.time));
             fmt::print(log_, "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
-                       ts.deltaT, r.steps, ts.step, rate, eta);
+                       ts.deltaT, intervalSteps, ts.step, rate, eta);
             fmt::print(log_, "mass = {:.10g}  E = {:.8g} J  rho = [{:.6g}, {:.6g}]  |v|max = {:.4g} m/s\n",
                        dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
             fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0), std::round(seconds(t0)));
+            log_.flush(); // log.sphFoam is followed with tail -f
+            if (tooMany) {
+                fmt::print(log_, "--> {} of {} initial fluid particles have left the domain (limit "
+                                 "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
+                           removedTotal_, initialFluid_, cd.maxOutOfDomainFraction, timeName(ts.time));
+                throw Error(fmt::format("{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
+                                        "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
+                                        removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
+                                        cd.maxOutOfDomainFraction, timeName(ts.time)));
+            }
+            if (sig != 0) {
+                fmt::print(log_, "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
+                                 "latestTime.\n\n",
+                           signalName(sig), timeName(ts.time), ts.step,
+                           interrupted ? " before the next write time" : "");
+                break;
+            }
         }
         finishPendingWrite();
         double loopSeconds = seconds(loopStart);
@@ -113,12 +206,187 @@ template <int D> class TimeLoop {
     }
 
   private:
+    // The fluid count the out-of-domain limit refers to: that of the seeded 0/ state. A restart state may
+    // already lack particles removed earlier; boundary particles are never removed, so the difference in
+    // particle count to 0/ is the number removed before this run.
+    void countInitialFluid(const ParticleSet<D>& ps) {
+        std::size_t before = 0;
+        std::error_code ec;
+        const fs::path zero = opt_.caseDir / "0" / kStateFileName;
+        if (fs::is_regular_file(zero, ec)) {
+            try {
+                StateHeader h = readStateHeader(zero);
+                if (h.count > ps.size()) before = std::size_t(h.count - ps.size());
+            } catch (const std::exception&) {
+                // an unreadable 0/ does not stop a restart from a later time; count from the start state
+            }
+        }
+        initialFluid_ = ps.countKind(ParticleKind::fluid) + before;
+        removedTotal_ = before;
+    }
+
+    // Removes the fluid particles outside the case domain (CaseMeta domainMin/domainMax) from ps, keeping the
+    // order and the ids of the others, and logs each removal. Returns how many were removed.
+    std::size_t removeOutOfDomain(ParticleSet<D>& ps, const TimeState& ts) {
+        const auto& lo = meta_.domainMin;
+        const auto& hi = meta_.domainMax;
+        bool hasDomain = false;
+        for (int k = 0; k < D; ++k) hasDomain = hasDomain || hi[k] > lo[k];
+        if (!hasDomain) return 0;
+        constexpr std::size_t kMaxLogged = 1000;
+        std::size_t j = 0, removed = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            bool out = false;
+            if (ps.kind[i] == ParticleKind::fluid)
+                for (int k = 0; k < D; ++k) out = out || !(ps.x[k][i] >= lo[k] && ps.x[k][i] <= hi[k]);
+            if (out) {
+                if (removed < kMaxLogged) {
+                    double x[D];
+                    for (int k = 0; k < D; ++k) x[k] = ps.x[k][i];
+                    fmt::print(log_, "--> out of domain: removed fluid particle id {} at x = ({:.6g}) m, time {} s\n",
+                               ps.id[i], fmt::join(x, x + D, ", "), timeName(ts.time));
+                }
+                ++removed;
+                continue;
+            }
+            if (j != i) {
+                for (int k = 0; k < D; ++k) {
+                    ps.x[k][j] = ps.x[k][i];
+                    ps.v[k][j] = ps.v[k][i];
+                }
+                ps.rho[j] = ps.rho[i];
+                ps.e[j] = ps.e[i];
+                ps.m[j] = ps.m[i];
+                ps.kind[j] = ps.kind[i];
+                ps.id[j] = ps.id[i];
+            }
+            ++j;
+        }
+        if (removed == 0) return 0;
+        ps.resize(j);
+        removedTotal_ += removed;
+        if (removed > kMaxLogged) fmt::print(log_, "--> ... and {} more\n", removed - kMaxLogged);
+        fmt::print(log_, "--> out of domain: {} fluid particles removed at time {} s ({} in all, {} fluid left)\n",
+                   removed, timeName(ts.time), removedTotal_, ps.countKind(ParticleKind::fluid));
+        return removed;
+    }
+
+    // A numerical fault: the time directories written so far are left as they are (the latest holds the last
+    // good state, also kept in lastGood_); the faulty state and a diagnostic go to postProcessing/fault/<time>/.
+    [[noreturn]] void handleFault(const ParticleSet<D>& bad, const TimeState& ts, const AdvanceResult& r) {
+        finishPendingWrite(); // the last good state must be complete on disk
+        const fs::path dir = opt_.caseDir / "postProcessing" / "fault" / timeName(ts.time);
+        const double rho0 = settings_.params.eos.rho0;
+        const double lo = settings_.rhoMinFactor * rho0, hi = settings_.rhoMaxFactor * rho0;
+        // The first offending fluid particle (lowest index), as the engines report it, and how many there are.
+        std::size_t first = bad.size(), offending = 0, fastest = bad.size();
+        std::string quantity;
+        double vmax = -1;
+        for (std::size_t i = 0; i < bad.size(); ++i) {
+            if (bad.kind[i] != ParticleKind::fluid) continue;
+            bool finite = std::isfinite(bad.rho[i]) && std::isfinite(bad.e[i]);
+            double v2 = 0;
+            for (int k = 0; k < D; ++k) {
+                finite = finite && std::isfinite(bad.x[k][i]) && std::isfinite(bad.v[k][i]);
+                v2 += bad.v[k][i] * bad.v[k][i];
+            }
+            if (finite && v2 > vmax) {
+                vmax = v2;
+                fastest = i;
+            }
+            const char* what = !finite ? "non-finite value" : (bad.rho[i] < lo || bad.rho[i] > hi) ? "density out of band" : nullptr;
+            if (!what) continue;
+            if (offending++ == 0) {
+                first = i;
+                quantity = what;
+            }
+        }
+        std::string closeNote;
+        if (first == bad.size()) {
+            // Every value is finite and in band, so the time step collapsed. Its usual cause is a particle
+            // (nearly) on top of another, e.g. inside a wall: name the fluid particle closest to any other,
+            // else the fastest one.
+            NeighbourList<D> nl;
+            std::array<const double*, D> x;
+            for (int k = 0; k < D; ++k) x[k] = bad.x[k].data();
+            nl.buildCellList(x, bad.size(), meta_.dx, meta_.domainMin.data(), meta_.domainMax.data());
+            double best = 1e300;
+            std::size_t other = bad.size();
+            for (std::size_t i = 0; i < bad.size(); ++i) {
+                if (bad.kind[i] != ParticleKind::fluid) continue;
+                for (const std::uint32_t* j = nl.begin(i); j != nl.end(i); ++j) {
+                    double r2 = 0;
+                    for (int k = 0; k < D; ++k) r2 += (bad.x[k][i] - bad.x[k][*j]) * (bad.x[k][i] - bad.x[k][*j]);
+                    if (r2 < best) {
+                        best = r2;
+                        first = i;
+                        other = *j;
+                    }
+                }
+            }
+            if (first < bad.size()) {
+                quantity = "time step below minDeltaT (the fluid particle closest to another shown)";
+                closeNote = fmt::format("\nclosest   : {:.6g} m (dx = {:.6g} m) from {} particle id {}", std::sqrt(best),
+                                        meta_.dx, bad.kind[other] == ParticleKind::fluid ? "fluid" : "boundary",
+                                        bad.id[other]);
+            } else {
+                first = fastest;
+                quantity = "time step below minDeltaT (the fastest fluid particle shown)";
+            }
+        }
+        std::string particle = "none";
+        if (first < bad.size()) {
+            double x[D], v[D];
+            for (int k = 0; k < D; ++k) {
+                x[k] = bad.x[k][first];
+                v[k] = bad.v[k][first];
+            }
+            particle = fmt::format("id {}\nposition  : ({:.9g}) m\nvelocity  : ({:.9g}) m/s\nrho       : {:.9g} "
+                                   "kg/m^3 (band [{:.6g}, {:.6g}])\ne         : {:.9g} J/kg",
+                                   bad.id[first], fmt::join(x, x + D, ", "), fmt::join(v, v + D, ", "), bad.rho[first],
+                                   lo, hi, bad.e[first]) + closeNote;
+            // the same particle at the last good write, found by id
+            for (std::size_t i = 0; i < lastGood_.size(); ++i)
+                if (lastGood_.id[i] == bad.id[first]) {
+                    for (int k = 0; k < D; ++k) x[k] = lastGood_.x[k][i];
+                    particle += fmt::format("\nat the last good time: position ({:.9g}) m, rho {:.9g} kg/m^3",
+                                            fmt::join(x, x + D, ", "), lastGood_.rho[i]);
+                    break;
+                }
+        }
+        const fs::path good = opt_.caseDir / timeName(lastGoodTs_.time) / kStateFileName;
+        const std::string text = fmt::format(
+            "# sphFoam numerical fault\nmessage   : {}\nstep      : {}\ntime      : {:.12g} s\ndeltaT    : {:.6g} s\n"
+            "quantity  : {}\nparticle  : {}\noffending : {} fluid particles non-finite or out of the density band\n"
+            "lastGood  : time {} s, step {}: {}\nfaulty    : {}\n",
+            r.faultMessage, ts.step, ts.time, ts.deltaT, quantity, particle, offending, timeName(lastGoodTs_.time),
+            lastGoodTs_.step, good.string(), (dir / kStateFileName).string());
+        std::string written;
+        try {
+            writeFileAtomically(dir / "fault.txt", [&](std::ostream& os) { os << text; }, false);
+            writeState<D>(dir / kStateFileName, bad, ts, meta_);
+            written = "; diagnostic and faulty state in " + dir.string();
+            writeVtk<D>(dir / "particles.vtk", bad, settings_.params.eos, WriteFormat::ascii, ts.time);
+        } catch (const std::exception& e) {
+            written += std::string("; writing the diagnostic failed: ") + e.what();
+        }
+        fmt::print(log_, "\n--> numerical fault at step {} (time {:.6g} s): {}\n{}", ts.step, ts.time, r.faultMessage,
+                   text);
+        throw Error(fmt::format("numerical fault at step {}, time {:.6g} s: {}; the last good state is time {} "
+                                "({}){}",
+                                ts.step, ts.time, r.faultMessage, timeName(lastGoodTs_.time), good.string(), written));
+    }
+
     void finishPendingWrite() {
         if (pending_.valid()) pending_.get(); // rethrows a failed write
     }
 
     static double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
-    std::string caseName() const { return fs::absolute(opt_.caseDir).lexically_normal().filename().string(); }
+    // "-case ." normalises to ".../name/", whose filename() is empty: take the last non-empty component.
+    std::string caseName() const {
+        fs::path p = fs::absolute(opt_.caseDir).lexically_normal();
+        return (p.filename().empty() ? p.parent_path().filename() : p.filename()).string();
+    }
 
     void banner(const ParticleSet<D>& ps, const TimeState& ts, const std::string& engine, EngineChoice choice,
                 const std::string& note) {
@@ -157,13 +425,20 @@ template <int D> class TimeLoop {
     CaseDictionaries dicts_;
     CaseMeta meta_;
     EngineSettings<D> settings_;
+    ParticleSet<D> lastGood_; // the state of the last successful write (also the latest time directory)
+    TimeState lastGoodTs_;
+    std::size_t initialFluid_ = 0; // fluid particles of the seeded state
+    std::size_t removedTotal_ = 0; // fluid particles removed as out of domain, earlier runs included
     std::optional<VtkSeries> series_; // outlives pending_ (declared first, destroyed last)
     std::future<void> pending_;
 };
 
 } // namespace
 
+void requestSolverStop(int signal) { gStopSignal.store(signal == 0 ? SIGTERM : signal); }
+
 void runSolver(const SolverOptions& opt, std::ostream& log) {
+    StopSignalGuard guard(opt.handleSignals);
     if (!fs::is_directory(opt.caseDir)) throw Error("case directory " + opt.caseDir.string() + " does not exist");
     ControlDict cd = readCaseDictionaries(opt.caseDir).control; // validates every dictionary before any work
     StartPoint start = findStart(opt.caseDir, cd.startFrom);

@@ -58,6 +58,9 @@ fi
 dx=$(awk '/^dx:/ {print $2}' system/seedDict)
 
 export PATH="$build/applications:$build/utilities:$PATH"
+# ctest runs this next to other tests: without a passive OpenMP wait the solver's threads spin against theirs
+# (see Alltest).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 t0=$(date +%s)
 ./Allrun > "$work/allrun1.out" 2>&1
 rc=$?

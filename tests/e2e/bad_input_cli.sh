@@ -84,7 +84,7 @@ expect_failure() {
         echo "--- stdout:"; cat "$out"; echo "--- stderr:"; cat "$err"
     fi
 }
-copy() { rm -rf "$work/$1" && cp -a "$base" "$work/$1" && echo "$work/$1"; }
+copy() { rm -rf "${work:?}/${1:?}" && cp -a "$base" "$work/$1" && echo "$work/$1"; }
 
 # 1. A misspelt key: file:line: key, and the suggestion. Both applications read controlDict.
 c=$(copy misspelt)
@@ -115,8 +115,8 @@ if command -v nvidia-smi > /dev/null 2>&1 && nvidia-smi -L > /dev/null 2>&1; the
     echo "SKIP: engine cuda without a GPU (nvidia-smi works: a GPU is present)"
 else
     c=$(copy cuda)
-    "$sphFoam" -case "$c" -engine cuda > "$work/cuda.out" 2> "$work/cuda.err"
-    if [[ $? -eq 0 ]] && grep -qE '^Engine +: cuda' "$work/cuda.out"; then
+    if "$sphFoam" -case "$c" -engine cuda > "$work/cuda.out" 2> "$work/cuda.err" &&
+        grep -qE '^Engine +: cuda' "$work/cuda.out"; then
         echo "SKIP: engine cuda without a GPU (a CUDA device is usable although nvidia-smi is not)"
     else
         rm -rf "$c" && c=$(copy cuda)

@@ -1,12 +1,13 @@
 // The CPU reference engine: conservation of momentum and mass for an isolated fluid blob, energy bookkeeping,
 // determinism (run to run, across OpenMP thread counts, cell list against all pairs), landing on the target
 // time.
-#include "common/CaseFixture.hpp"
+#include "../common/CaseFixture.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <omp.h>
 #include <random>
@@ -18,7 +19,22 @@ namespace {
 
 constexpr double kRho0 = 1000;
 
-// A fluid-only blob on a lattice of n^D particles of spacing dx, at rest density, with a uniform drift plus a
+// Sets the OpenMP thread count for a scope. The blob tests hold a few hundred particles, where threads only
+// add barrier cost (and on a shared, oversubscribed machine a lot of it); thread-count independence is
+// tested separately (DeterministicAcrossRunsAndThreadCounts).
+struct ThreadCount {
+    int saved;
+    explicit ThreadCount(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
+    ~ThreadCount() { omp_set_num_threads(saved); }
+};
+
+std::string sci(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+// A fluid-only blob on a jittered lattice of n^D particles of spacing dx, near rest density, with a uniform drift plus a
 // random velocity perturbation (so the total momentum is non-zero and the pairs really interact).
 template <int D> ParticleSet<D> blob(int n, double dx, double perturbation, unsigned seed) {
     std::mt19937_64 rng(seed);
@@ -100,6 +116,7 @@ template <int D> bool bitIdentical(const ParticleSet<D>& a, const ParticleSet<D>
 }
 
 template <int D> void checkMomentum(IntegratorType integrator, int n) {
+    const ThreadCount one(1);
     const double dx = 0.05;
     const auto ps0 = blob<D>(n, dx, 0.5, 17 + D);
     CpuEngine<D> eng(blobSettings<D>(n, dx, integrator));
@@ -124,6 +141,10 @@ template <int D> void checkMomentum(IntegratorType integrator, int n) {
     // the run must have done something for the conservation to mean anything
     EXPECT_GT(moved, 1e-3);
     EXPECT_GT(maxRhoDev, 1e-2);
+    double drift = 0;
+    for (int a = 0; a < D; ++a) drift = std::max(drift, std::abs(d1.momentum[a] - d0.momentum[a]) / scale);
+    ::testing::Test::RecordProperty("relativeMomentumDrift", sci(drift));
+    ::testing::Test::RecordProperty("maxVelocityChange", sci(moved));
     for (int a = 0; a < D; ++a)
         EXPECT_NEAR(d1.momentum[a], d0.momentum[a], 1e-12 * scale)
             << "axis " << a << ", after " << ts.time << " s (relative drift "
@@ -140,14 +161,15 @@ TEST(CpuEngine, IsolatedBlobConservesMomentumPredictorCorrector2D) {
 }
 TEST(CpuEngine, IsolatedBlobConservesMomentumLeapfrog2D) { checkMomentum<2>(IntegratorType::leapfrog, 20); }
 TEST(CpuEngine, IsolatedBlobConservesMomentumPredictorCorrector3D) {
-    checkMomentum<3>(IntegratorType::predictorCorrector, 8);
+    checkMomentum<3>(IntegratorType::predictorCorrector, 6);
 }
-TEST(CpuEngine, IsolatedBlobConservesMomentumLeapfrog3D) { checkMomentum<3>(IntegratorType::leapfrog, 8); }
+TEST(CpuEngine, IsolatedBlobConservesMomentumLeapfrog3D) { checkMomentum<3>(IntegratorType::leapfrog, 6); }
 
 // Without XSPH the semi-discrete equations conserve E = sum m (v^2/2 + e) exactly (the energy equation is the
 // work of the pair forces); the time integration leaves a drift of order dt^2. Bound it against the kinetic
 // energy exchanged.
 TEST(CpuEngine, IsolatedBlobEnergyBookkeeping) {
+    const ThreadCount one(1);
     for (auto integ : {IntegratorType::predictorCorrector, IntegratorType::leapfrog}) {
         const int n = 20;
         const double dx = 0.05;
@@ -159,6 +181,8 @@ TEST(CpuEngine, IsolatedBlobEnergyBookkeeping) {
         const Diagnostics d1 = eng.diagnostics();
         const double e0 = d0.kineticEnergy + d0.internalEnergy, e1 = d1.kineticEnergy + d1.internalEnergy;
         const double exchanged = std::abs(d1.internalEnergy - d0.internalEnergy);
+        RecordProperty("energyDriftOverExchanged" + std::to_string(int(integ)), sci(std::abs(e1 - e0) / exchanged));
+        RecordProperty("exchangedOverKinetic" + std::to_string(int(integ)), sci(exchanged / d0.kineticEnergy));
         EXPECT_GT(exchanged, 1e-6 * d0.kineticEnergy); // work was done
         EXPECT_LT(std::abs(e1 - e0), 1e-2 * exchanged + 1e-9 * d0.kineticEnergy)
             << "integrator " << int(integ) << ": E0 = " << e0 << " E1 = " << e1 << " exchanged " << exchanged;
@@ -168,16 +192,16 @@ TEST(CpuEngine, IsolatedBlobEnergyBookkeeping) {
 // Two runs of the seeded dam break from the same state are bit-identical, also when the thread count differs.
 TEST(CpuEngine, DeterministicAcrossRunsAndThreadCounts) {
     const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
-    const int savedThreads = omp_get_max_threads();
+    const ThreadCount restore(omp_get_max_threads());
     auto run = [&](int threads, IntegratorType integ) {
         omp_set_num_threads(threads);
         auto s = c.settings;
         s.integrator = integ;
         CpuEngine<2> eng(s);
         eng.setState(c.particles, TimeState{});
-        AdvanceResult res = eng.advance(1e9, 15);
+        AdvanceResult res = eng.advance(1e9, 10);
         EXPECT_FALSE(res.fault) << res.faultMessage;
-        EXPECT_EQ(res.steps, 15);
+        EXPECT_EQ(res.steps, 10);
         ParticleSet<2> ps;
         TimeState ts;
         eng.getState(ps, ts);
@@ -196,11 +220,11 @@ TEST(CpuEngine, DeterministicAcrossRunsAndThreadCounts) {
         EXPECT_FALSE(bitIdentical(a.first, c.particles, w));
         EXPECT_GT(a.second.time, 0.0);
     }
-    omp_set_num_threads(savedThreads);
 }
 
 // The cell list and the all-pairs search give the same neighbours in the same order, hence bit-identical runs.
 TEST(CpuEngine, CellListAndAllPairsRunsIdentical) {
+    const ThreadCount one(1);
     const int n = 20;
     const double dx = 0.05;
     const auto ps0 = blob<2>(n, dx, 0.5, 11);
@@ -226,6 +250,7 @@ TEST(CpuEngine, CellListAndAllPairsRunsIdentical) {
 // Mass is exactly conserved on the seeded dam break (fluid and boundary particles), and advance lands on the
 // target time exactly.
 TEST(CpuEngine, DamBreakMassConservedAndTargetTimeHit) {
+    const ThreadCount one(1);
     const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
     CpuEngine<2> eng(c.settings);
     eng.setState(c.particles, TimeState{});

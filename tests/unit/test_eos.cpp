@@ -1,6 +1,6 @@
 // Tait equation of state: the inverse round trip, the sound speed, and the hydrostatic initial state of the
 // seeded damBreakObstacle case.
-#include "common/CaseFixture.hpp"
+#include "../common/CaseFixture.hpp"
 #include "physics/EquationOfState.hpp"
 
 #include <gtest/gtest.h>

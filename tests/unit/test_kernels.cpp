@@ -1,5 +1,6 @@
 // Smoothing kernels: normalisation, positivity, compact support, the gradient factor F (grad_i W_ij = F r_ij)
 // against a finite difference of W, and the antisymmetry of the gradient.
+#include "core/Vec.hpp"
 #include "physics/Kernels.hpp"
 
 #include <gtest/gtest.h>
@@ -70,9 +71,9 @@ TEST(Kernels, NormalisedIn3D) { checkNormalisation<3>(); }
 
 TEST(Kernels, SupportRadius) {
     for (double h : kSmoothingLengths) {
-        EXPECT_DOUBLE_EQ(makeKernelParams<2, double>(KernelType::gaussian, h).radius, 3 * h);
-        EXPECT_DOUBLE_EQ(makeKernelParams<3, double>(KernelType::wendlandC2, h).radius, 2 * h);
-        EXPECT_DOUBLE_EQ(makeKernelParams<2, double>(KernelType::cubicSpline, h).radius, 2 * h);
+        EXPECT_DOUBLE_EQ((makeKernelParams<2, double>(KernelType::gaussian, h).radius), 3 * h);
+        EXPECT_DOUBLE_EQ((makeKernelParams<3, double>(KernelType::wendlandC2, h).radius), 2 * h);
+        EXPECT_DOUBLE_EQ((makeKernelParams<2, double>(KernelType::cubicSpline, h).radius), 2 * h);
     }
 }
 
@@ -105,6 +106,31 @@ template <int D> void checkSupportAndSign() {
 
 TEST(Kernels, NonNegativeAndCompactlySupported2D) { checkSupportAndSign<2>(); }
 TEST(Kernels, NonNegativeAndCompactlySupported3D) { checkSupportAndSign<3>(); }
+
+// W = F = 0 at r2 = radius^2 exactly as the pair loops compute it, for any h, in double and in float (the
+// CUDA engine's precision): the cut must not depend on how h^-2 and the radius happen to round.
+template <class T> void checkCutAtRadius() {
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> logH(-5, 2);
+    for (KernelType t : kAllKernels) {
+        int nonzero = 0;
+        for (int n = 0; n < 20000; ++n) {
+            const double h = std::pow(10.0, logH(rng));
+            const auto k = makeKernelParams<2, T>(t, h);
+            const T r2 = k.radius * k.radius;
+            for (T x : {r2, std::nextafter(r2, T(1e30))}) {
+                const auto kv = evalKernel(k, x);
+                nonzero += kv.W != T(0) || kv.F != T(0);
+            }
+            // just inside, the kernel is still positive (no premature cut)
+            const T inside = T(0.999) * r2;
+            EXPECT_GT(evalKernel(k, inside).W, T(0));
+        }
+        EXPECT_EQ(nonzero, 0) << kernelName(t);
+    }
+}
+TEST(Kernels, ZeroExactlyAtTheRadiusDouble) { checkCutAtRadius<double>(); }
+TEST(Kernels, ZeroExactlyAtTheRadiusFloat) { checkCutAtRadius<float>(); }
 
 // grad W = F r_ij against a central difference of W along each axis, at random points inside the support
 // (away from the kinks: q = 1 for the cubic spline, the support edge for all).

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -38,10 +40,18 @@ template <int D> std::size_t expectSameLists(const Cloud<D>& c, double radius, c
     for (std::size_t i = 0; i < c.size(); ++i) {
         std::vector<std::uint32_t> a(cell.begin(i), cell.end(i)), b(all.begin(i), all.end(i));
         if (a != b && mismatches++ < 5) {
-            std::string p;
+            std::string p, missed;
             for (int k = 0; k < D; ++k) p += std::to_string(c.x[k][i]) + " ";
+            for (std::uint32_t j : b)
+                if (std::find(a.begin(), a.end(), j) == a.end()) {
+                    double r2 = 0;
+                    for (int k = 0; k < D; ++k) r2 += (c.x[k][i] - c.x[k][j]) * (c.x[k][i] - c.x[k][j]);
+                    char buf[96];
+                    std::snprintf(buf, sizeof buf, " %u (1 - r/radius = %.3g)", j, 1 - std::sqrt(r2) / radius);
+                    missed += buf;
+                }
             ADD_FAILURE() << "particle " << i << " at (" << p << "): cell list has " << a.size()
-                          << " neighbours, all pairs " << b.size();
+                          << " neighbours, all pairs " << b.size() << "; missed:" << missed;
         }
     }
     EXPECT_EQ(mismatches, 0u);
@@ -53,16 +63,15 @@ template <int D> std::size_t expectSameLists(const Cloud<D>& c, double radius, c
             double r2 = 0;
             for (int k = 0; k < D; ++k) r2 += (c.x[k][i] - c.x[k][*j]) * (c.x[k][i] - c.x[k][*j]);
             EXPECT_LT(r2, radius * radius);
-            bool back = false;
-            for (const std::uint32_t* q = all.begin(*j); q != all.end(*j); ++q) back = back || *q == i;
-            EXPECT_TRUE(back);
+            EXPECT_TRUE(std::binary_search(all.begin(*j), all.end(*j), std::uint32_t(i)));
         }
     return all.totalPairs();
 }
 
-// A random cloud over a domain [lo, hi], plus points on exact multiples of the cell size (cell edges and
-// corners, which is where the cell index flips), pairs at exactly one radius along an axis, and points outside
-// the domain on every side.
+// A random cloud over a domain [lo, hi], plus points on cell edges (a coordinate on an exact multiple of the
+// cell size from the grid origin, where the cell index flips) with partners across the edge at random
+// distances just inside the radius, the last representable point before an edge, and points outside the
+// domain on every side (clamped into the edge cells), some far away.
 template <int D> Cloud<D> makeCloud(std::mt19937_64& rng, double radius, const double* lo, const double* hi,
                                     std::size_t nRandom) {
     Cloud<D> c;
@@ -75,21 +84,20 @@ template <int D> Cloud<D> makeCloud(std::mt19937_64& rng, double radius, const d
     // cell edges: the grid origin is lo and the cell is the radius (the domain is small enough not to widen it)
     std::uniform_int_distribution<int> cellIdx(0, int((hi[0] - lo[0]) / radius));
     for (int n = 0; n < 300; ++n) {
-        for (int k = 0; k < D; ++k) {
-            const bool onEdge = u(rng) < 0.7;
-            p[k] = onEdge ? lo[k] + cellIdx(rng) * radius : lo[k] + u(rng) * (hi[k] - lo[k]);
-        }
+        const int edgeAxis = n % D;
+        for (int k = 0; k < D; ++k)
+            p[k] = k == edgeAxis ? lo[k] + cellIdx(rng) * radius : lo[k] + u(rng) * (hi[k] - lo[k]);
         c.add(p);
-        // a partner at exactly one radius (excluded: r < radius) and one just inside, along a random axis
-        const int axis = int(u(rng) * D);
+        // partners across the edge, just inside the radius and at a random distance, along the edge's axis
         auto q = p;
-        q[axis] += radius;
+        q[edgeAxis] = p[edgeAxis] + radius * (1 - 1e-6 * u(rng));
         c.add(q);
-        q[axis] = std::nextafter(q[axis], p[axis]);
+        q[edgeAxis] = p[edgeAxis] - radius * (1 - 1e-6 * u(rng));
+        c.add(q);
+        q[edgeAxis] = p[edgeAxis] + radius * u(rng);
         c.add(q);
         // the last representable point of the previous cell
-        q = p;
-        q[axis] = std::nextafter(p[axis], -1e300);
+        q[edgeAxis] = std::nextafter(p[edgeAxis], -1e300);
         c.add(q);
     }
     // outside the domain: beyond each face (clamped into the edge cells), including far away
@@ -99,8 +107,11 @@ template <int D> Cloud<D> makeCloud(std::mt19937_64& rng, double radius, const d
         const double depth = (n % 4 == 0) ? 50 * radius * u(rng) : 1.5 * radius * u(rng);
         p[axis] = (n % 2) ? hi[axis] + depth : lo[axis] - depth;
         c.add(p);
-        auto q = p; // a companion close by, also outside
+        auto q = p; // a companion close by, also outside, and one inside across the domain face
         q[axis] += (n % 2 ? 0.4 : -0.4) * radius;
+        c.add(q);
+        q = p;
+        q[axis] = (n % 2) ? hi[axis] - 0.3 * radius * u(rng) : lo[axis] + 0.3 * radius * u(rng);
         c.add(q);
     }
     // a tight cluster outside a corner: all of it lands in the corner cell
@@ -164,25 +175,52 @@ TEST(NeighbourList, EmptyAndSingle) {
     EXPECT_EQ(nl.neighbour(1, 0), 0u);
 }
 
-// Pairs straddling cell edges at a distance one ulp short of the radius, the worst case for the floor() of
-// the cell index: the two points sit just below consecutive cell edges, so any rounding of one index
-// upwards loses the pair.
-TEST(NeighbourList, PairsJustInsideTheRadiusAcrossCellEdges) {
+// Particles exactly on cell edges, on a lattice of spacing equal to the radius (every coordinate an exact
+// multiple of the cell size from the grid origin), and pairs whose distance is one rounding short of the radius
+// straddling two consecutive cell edges. The all-pairs search counts such a pair (r < radius in floating
+// point); the cell list must too. With the cell width exactly the radius, floor((x - origin) / cell) of the two
+// ends can differ by two after rounding, and the pair is lost: this fails as long as
+// NeighbourList::buildCellList sizes the cells with the radius itself (makeCellGrid(lo, hi, radius)); a cell a
+// relative 1e-9 wider than the radius (far above the ~1e-16 * cell-index rounding of the index) fixes it and
+// changes nothing else, since the pair cut stays r2 < radius^2.
+template <int D> void checkLatticeOnCellEdges(double radius) {
+    const double lo[3] = {-1.0, 0.11, -0.37}, hi[3] = {2.0, 1.5, 0.75};
+    Cloud<D> c;
+    int n[3];
+    for (int k = 0; k < D; ++k) n[k] = int((hi[k] - lo[k]) / radius);
+    const int nz = D == 3 ? n[2] : 0;
+    for (int iz = 0; iz <= nz; ++iz)
+        for (int iy = 0; iy <= n[1]; ++iy)
+            for (int ix = 0; ix <= n[0]; ++ix) {
+                std::array<double, D> p;
+                p[0] = lo[0] + ix * radius;
+                p[1] = lo[1] + iy * radius;
+                if constexpr (D == 3) p[2] = lo[2] + iz * radius;
+                c.add(p);
+            }
     std::mt19937_64 rng(99);
     std::uniform_real_distribution<double> u(0, 1);
+    for (int m = 0; m < 200; ++m) {
+        const int k = 1 + int(u(rng) * (n[0] - 2));
+        std::array<double, D> a, b;
+        for (int d = 1; d < D; ++d) a[d] = b[d] = lo[d] + u(rng) * (hi[d] - lo[d]);
+        a[0] = std::nextafter(lo[0] + k * radius, -1e300);
+        // the farthest b (to a few roundings) with (b - a)^2 < radius^2 as the pair loops compute it
+        for (int j = 0; j < 64; ++j) {
+            b[0] = a[0] + radius * (1 - j * 1.1102230246251565e-16);
+            if ((b[0] - a[0]) * (b[0] - a[0]) < radius * radius) break;
+        }
+        ASSERT_LT((b[0] - a[0]) * (b[0] - a[0]), radius * radius);
+        c.add(a);
+        c.add(b);
+    }
+    expectSameLists<D>(c, radius, lo, hi);
+}
+
+TEST(NeighbourList, PairsOneRoundingInsideTheRadiusOnCellEdges) {
     for (double radius : {0.1, 0.1625, 0.3, 0.4875, 0.13, 0.07}) {
         SCOPED_TRACE("radius=" + std::to_string(radius));
-        const double lo[2] = {-0.37, 0.11}, hi[2] = {3.0, 2.0};
-        Cloud<2> c;
-        for (int n = 0; n < 400; ++n) {
-            const int k = 1 + int(u(rng) * ((hi[0] - lo[0]) / radius - 2));
-            const double y = lo[1] + u(rng) * (hi[1] - lo[1]);
-            const double a = std::nextafter(lo[0] + k * radius, -1e300);
-            double b = a + radius;
-            while ((b - a) * (b - a) >= radius * radius) b = std::nextafter(b, -1e300);
-            c.add({a, y});
-            c.add({b, y});
-        }
-        expectSameLists<2>(c, radius, lo, hi);
+        checkLatticeOnCellEdges<2>(radius);
+        checkLatticeOnCellEdges<3>(radius);
     }
 }

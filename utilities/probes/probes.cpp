@@ -100,6 +100,7 @@ int run(const sph::UtilityArgs& args) {
                              lines.size());
     for (const auto& f : written) std::cout << "  written " << f.string() << '\n';
     if (written.empty()) std::cout << "  nothing to write: probesDict lists no probes\n";
+    std::cout << "End\n";
     return 0;
 }
 

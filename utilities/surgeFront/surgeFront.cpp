@@ -67,7 +67,7 @@ int run(const sph::UtilityArgs& args) {
     if (rows)
         std::cout << fmt::format("  last: t = {} s, x_front = {} m, Z = {:.4g}, T = {:.4g}\n", lastTime, lastX,
                                  lastZ, lastT);
-    std::cout << "  written " << out.string() << '\n';
+    std::cout << "  written " << out.string() << '\n' << "End\n";
     return 0;
 }
 

@@ -7,7 +7,9 @@
 
 int main(int argc, char** argv) {
     sph::ToolDescription tool{"sphFoam",
-                              "Advances the particles of a case from its start time to endTime (system/controlDict).",
+                              "Advances the particles of a case from its start time to endTime (system/controlDict).\n"
+                              "SIGINT/SIGTERM (Ctrl-C): writes the current time and stops (exit 0); a second one kills.\n"
+                              "A numerical fault writes postProcessing/fault/<time>/ and exits 1 (docs/RELIABILITY.md).",
                               {{"-engine", "auto|cpu|cuda, overrides controlDict's engine"}},
                               {}};
     return sph::runTool(argc, argv, tool, [](const sph::CommandLine& cmd) {

@@ -12,8 +12,12 @@ template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const Tim
     ps_ = ps;
     ts_ = ts;
     fluid_.clear();
-    for (std::size_t i = 0; i < ps_.size(); ++i)
+    dynBound_.clear();
+    const bool dynamic = s_.params.boundary == BoundaryType::dynamic;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
         if (ps_.kind[i] == ParticleKind::fluid) fluid_.push_back(std::uint32_t(i));
+        else if (dynamic) dynBound_.push_back(std::uint32_t(i));
+    }
     ratesValid_ = false;
 }
 
@@ -73,6 +77,27 @@ template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
         finishRates(prm, r);
         out[i] = r;
     }
+    // DBC: the density rate of the boundary particles, from their fluid neighbours (all other rates stay zero)
+    const std::size_t nb = dynBound_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < nb; ++b) {
+        std::uint32_t i = dynBound_[b];
+        R r = R::zero();
+        for (const std::uint32_t* j = nl_.begin(i); j != nl_.end(i); ++j)
+            accumulateBoundaryDensity(prm, fluidState_[i], fluidState_[*j], ps_.kind[*j] == ParticleKind::boundary, r);
+        out[i] = r;
+    }
+}
+
+// DBC: the boundary particles go through the same update as the fluid (their rates hold only d rho/dt), of
+// which only the density is kept.
+template <int D> template <class Step> void CpuEngine<D>::advanceBoundaryDensity(Step&& step) {
+    const double rho0 = s_.params.eos.rho0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < dynBound_.size(); ++b) {
+        std::uint32_t i = dynBound_[b];
+        store(ps_, i, boundaryDensityOnly(load(ps_, i), step(i), rho0));
+    }
 }
 
 template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) const {
@@ -87,20 +112,32 @@ template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) cons
     return std::min(s_.maxCo * dt, s_.maxDeltaT);
 }
 
+// Also the symplectic scheme: the same two evaluations and start-of-step copy, other update functions.
 template <int D> void CpuEngine<D>::stepPredictorCorrector(double dt) {
+    const bool symplectic = s_.integrator == IntegratorType::symplectic;
     saved_ = ps_;
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < fluid_.size(); ++f) {
         std::uint32_t i = fluid_[f];
-        store(ps_, i, pcPredict(load(saved_, i), rates_[i], dt));
+        K s0 = load(saved_, i);
+        store(ps_, i, symplectic ? symplecticPredict(s0, rates_[i], dt) : pcPredict(s0, rates_[i], dt));
     }
+    advanceBoundaryDensity([&](std::uint32_t i) {
+        K s0 = load(saved_, i);
+        return symplectic ? symplecticPredict(s0, rates_[i], dt) : pcPredict(s0, rates_[i], dt);
+    });
     evaluateRates(ratesNew_);
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < fluid_.size(); ++f) {
         std::uint32_t i = fluid_[f];
-        Vec<D, double> vHalf = load(ps_, i).v;
-        store(ps_, i, pcCorrect(load(saved_, i), vHalf, ratesNew_[i], dt));
+        K sHalf = load(ps_, i), s0 = load(saved_, i);
+        store(ps_, i, symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
+                                 : pcCorrect(s0, sHalf.v, ratesNew_[i], dt));
     }
+    advanceBoundaryDensity([&](std::uint32_t i) {
+        K sHalf = load(ps_, i), s0 = load(saved_, i);
+        return symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt) : pcCorrect(s0, sHalf.v, ratesNew_[i], dt);
+    });
     ratesValid_ = false; // the next step evaluates at the corrected state
 }
 
@@ -110,12 +147,14 @@ template <int D> void CpuEngine<D>::stepLeapfrog(double dt) {
         std::uint32_t i = fluid_[f];
         store(ps_, i, leapfrogDriftPredict(load(ps_, i), rates_[i], dt));
     }
+    advanceBoundaryDensity([&](std::uint32_t i) { return leapfrogDriftPredict(load(ps_, i), rates_[i], dt); });
     evaluateRates(ratesNew_);
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < fluid_.size(); ++f) {
         std::uint32_t i = fluid_[f];
         store(ps_, i, leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt));
     }
+    advanceBoundaryDensity([&](std::uint32_t i) { return leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt); });
     std::swap(rates_, ratesNew_); // rates at n+1 become the start-of-step rates of the next step
 }
 
@@ -155,10 +194,10 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
         double remaining = tTarget - ts_.time;
         bool lands = dt > remaining || remaining - dt < 0.01 * dt;
         if (lands) dt = remaining;
-        if (s_.integrator == IntegratorType::predictorCorrector)
-            stepPredictorCorrector(dt);
-        else
+        if (s_.integrator == IntegratorType::leapfrog)
             stepLeapfrog(dt);
+        else
+            stepPredictorCorrector(dt); // predictorCorrector or symplectic
         ts_.time = lands ? tTarget : ts_.time + dt;
         ts_.step += 1;
         ts_.deltaT = dt;

@@ -34,6 +34,8 @@ template <int D> class CpuEngine final : public Engine<D> {
     ParticleSet<D> ps_;
     TimeState ts_;
     std::vector<std::uint32_t> fluid_; // indices of fluid particles (boundaries are fixed)
+    std::vector<std::uint32_t> dynBound_; // DBC: indices of boundary particles, whose density is integrated
+    template <class Step> void advanceBoundaryDensity(Step&& step); // DBC: step(i) -> K, density only kept
     K load(const ParticleSet<D>& p, std::size_t i) const;
     void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
 

@@ -24,6 +24,11 @@ template <int D> SphParams<D, float> toFloat(const SphParams<D, double>& p) {
     f.xsphEps = float(p.xsphEps);
     f.lj = {float(p.lj.D), p.lj.p1, p.lj.p2, float(p.lj.r0)};
     for (int k = 0; k < D; ++k) f.g[k] = float(p.g[k]);
+    f.densityDiffusion = p.densityDiffusion;
+    f.delta = float(p.delta);
+    f.viscosity = p.viscosity;
+    f.nu0 = float(p.nu0);
+    f.boundary = p.boundary;
     return f;
 }
 } // namespace
@@ -40,7 +45,7 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     v_.cellsPerReach = 2;
     if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::atoi(env) == 2 ? 2 : 1;
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
-                                     (reach + skin) / v_.cellsPerReach);
+                                     (reach + skin) / v_.cellsPerReach * (1 + 1e-5)); // float-rounding margin
     numCells_ = int(v_.grid.numCells());
     v_.step = {s.adjustTimeStep ? 1 : 0,
                float(s.maxCo),
@@ -49,7 +54,8 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
                float(s.minDeltaT),
                float(s.rhoMinFactor * s.params.eos.rho0),
                float(s.rhoMaxFactor * s.params.eos.rho0),
-               float(0.5 * skin)};
+               float(0.5 * skin),
+               s.integrator == IntegratorType::symplectic ? 1 : 0};
 }
 
 template <int D> CudaEngine<D>::~CudaEngine() {
@@ -224,7 +230,7 @@ template <int D>
 template <int TPP>
 void CudaEngine<D>::enqueueStepWith() {
     using F = ForceLaunch<D, TPP>;
-    if (s_.integrator == IntegratorType::predictorCorrector) {
+    if (s_.integrator != IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0);
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);

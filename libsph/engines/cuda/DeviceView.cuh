@@ -36,6 +36,7 @@ struct StepSettings {
     float maxCo, fixedDt, maxDeltaT, minDeltaT;
     float rhoMin, rhoMax;  // kg/m^3, the density band
     float skinHalf;        // m, half the skin: re-sort before any particle can move farther since the last sort
+    int symplectic;        // kPredictPC/kCorrectPC: 1 = symplectic updates, 0 = predictor-corrector
 };
 
 template <int D> struct DeviceView {
@@ -48,8 +49,8 @@ template <int D> struct DeviceView {
     float4* Rb;      // rates: XSPH correction (xyz), de/dt
     float4* RaOld;   // leapfrog: rates at the start of the step
     float4* RbOld;
-    float4* A0;      // predictor-corrector: x, rho at the start of the step
-    float4* V0;      // predictor-corrector: v, e at the start of the step
+    float4* A0;      // predictor-corrector and symplectic: x, rho at the start of the step
+    float4* V0;      // predictor-corrector and symplectic: v, e at the start of the step
     std::uint32_t* cellStart; // numCells + 1 entries
     std::uint32_t* cellCount;
     std::uint32_t* cellStartNew;

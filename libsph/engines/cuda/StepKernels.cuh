@@ -85,10 +85,12 @@ template <int D> __global__ void __launch_bounds__(128) kForceThread(DeviceView<
     if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     float dtLocal = FLT_MAX;
-    if (i < v.n && !(v.slot[i] & kBoundaryBit)) {
+    const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
+    // DBC: boundary particles get their density rate as well (only that; they set no stable-step limit)
+    if (i < v.n && (!iBoundary || v.prm.boundary == BoundaryType::dynamic)) {
         const auto& prm = v.prm;
         const float4 a = v.A[i], b = v.B[i];
-        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, v.massFluid};
+        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
         forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t j) {
@@ -98,12 +100,15 @@ template <int D> __global__ void __launch_bounds__(128) kForceThread(DeviceView<
             const float4 bj = __ldg(&v.B[j]);
             const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
             FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
-            accumulateNeighbour(prm, si, sj, boundary, r);
+            if (iBoundary)
+                accumulateBoundaryDensity(prm, si, sj, boundary, r);
+            else
+                accumulateNeighbour(prm, si, sj, boundary, r);
         });
-        finishRates(prm, r);
+        if (!iBoundary) finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
-        dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+        if (!iBoundary) dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
     }
     if (!reduceDt) return;
     for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
@@ -129,19 +134,24 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
     const int warpLane = threadIdx.x & 31, groupBase = warpLane & ~(TPP - 1);
     const unsigned groupMask = (TPP == 32 ? 0xffffffffu : ((1u << TPP) - 1u)) << groupBase;
     std::uint32_t* q = queue + 2 * (threadIdx.x - lane); // 2*TPP entries per group
-    const bool active = i < v.n && !(v.slot[i] & kBoundaryBit); // uniform within a group
     const auto& prm = v.prm;
+    const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
+    // uniform within a group; DBC boundary particles get their density rate as well
+    const bool active = i < v.n && (!iBoundary || prm.boundary == BoundaryType::dynamic);
     ParticleRates<D, float> r = ParticleRates<D, float>::zero();
     FluidState<D, float> si;
     if (active) {
         const float4 a = v.A[i], b = v.B[i];
-        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, v.massFluid};
+        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
         auto pair = [&](std::uint32_t j) {
             const float4 aj = v.A[j], bj = v.B[j];
             const bool boundary = v.slot[j] & kBoundaryBit;
             FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
-            accumulateNeighbour(prm, si, sj, boundary, r);
+            if (iBoundary)
+                accumulateBoundaryDensity(prm, si, sj, boundary, r);
+            else
+                accumulateNeighbour(prm, si, sj, boundary, r);
         };
         int count = 0; // queued hits, uniform within the group
         forEachCellRow<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t b, std::uint32_t e) {
@@ -176,10 +186,10 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
     }
     float dtLocal = FLT_MAX;
     if (active && lane == 0) {
-        finishRates(prm, r);
+        if (!iBoundary) finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
-        dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+        if (!iBoundary) dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
     }
     if (!reduceDt) return;
     __syncwarp();
@@ -258,25 +268,41 @@ __global__ void kSkinCheck(Control* c, float skinHalf) {
     if (c->sinceSort + 2.f * m > skinHalf) c->needSort = 1;
 }
 
+// Fluid particles, and DBC boundary particles (`boundary`): those go through the same update (their rates hold
+// only d rho/dt) and keep only the density (boundaryDensityOnly); they report no move and no fault.
 #define SPH_FLUID_THREAD                                                                                       \
     if (halted(v.ctrl)) return;                                                                                \
     const int i = blockIdx.x * blockDim.x + threadIdx.x;                                                       \
-    if (i >= v.n || (v.slot[i] & kBoundaryBit)) return;                                                        \
+    if (i >= v.n) return;                                                                                      \
+    const bool boundary = v.slot[i] & kBoundaryBit;                                                            \
+    if (boundary && v.prm.boundary != BoundaryType::dynamic) return;                                           \
     const float dt = v.ctrl->dt;
 
+// Predictor-corrector, or the symplectic scheme when v.step.symplectic (same buffers, same data flow).
 template <int D> __global__ void kPredictPC(DeviceView<D> v) {
     SPH_FLUID_THREAD
     Kinematics<D, float> s0 = loadState(v, i);
     v.A0[i] = v.A[i];
     v.V0[i] = pack<D>(s0.v, s0.e);
-    storeState(v, i, pcPredict(s0, loadRates<D>(v.Ra[i], v.Rb[i]), dt), false);
+    const ParticleRates<D, float> r = loadRates<D>(v.Ra[i], v.Rb[i]);
+    const Kinematics<D, float> s = v.step.symplectic ? symplecticPredict(s0, r, dt) : pcPredict(s0, r, dt);
+    storeState(v, i, boundary ? boundaryDensityOnly(s0, s, v.prm.eos.rho0) : s, false);
 }
 
 template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     SPH_FLUID_THREAD
     float4 a0 = v.A0[i], v0 = v.V0[i];
     Kinematics<D, float> s0{xyz<D>(a0), xyz<D>(v0), a0.w, v0.w};
-    Kinematics<D, float> s = pcCorrect(s0, xyz<D>(v.B[i]), loadRates<D>(v.Ra[i], v.Rb[i]), dt);
+    const ParticleRates<D, float> r = loadRates<D>(v.Ra[i], v.Rb[i]);
+    const float4 aHalf = v.A[i], bHalf = v.B[i];
+    Kinematics<D, float> s =
+        v.step.symplectic
+            ? symplecticCorrect(s0, Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f}, r, dt)
+            : pcCorrect(s0, xyz<D>(bHalf), r, dt);
+    if (boundary) {
+        storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
+        return;
+    }
     storeState(v, i, s, true);
     reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
 }
@@ -285,6 +311,10 @@ template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
     Kinematics<D, float> s0 = loadState(v, i);
     Kinematics<D, float> s = leapfrogDriftPredict(s0, loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
+    if (boundary) {
+        storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
+        return;
+    }
     storeState(v, i, s, false);
     reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
 }
@@ -292,11 +322,11 @@ template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
 template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
     float4 ra = v.Ra[i], rb = v.Rb[i];
-    Kinematics<D, float> s =
-        leapfrogCorrect(loadState(v, i), loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
+    const Kinematics<D, float> sPred = loadState(v, i);
+    Kinematics<D, float> s = leapfrogCorrect(sPred, loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
     v.RaOld[i] = ra; // the rates at n+1 start the next step
     v.RbOld[i] = rb;
-    storeState(v, i, s, true);
+    storeState(v, i, boundary ? boundaryDensityOnly(sPred, s, v.prm.eos.rho0) : s, !boundary);
 }
 
 #undef SPH_FLUID_THREAD

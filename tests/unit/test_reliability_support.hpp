@@ -1,0 +1,130 @@
+#pragma once
+// The fixture of the reliability tests (tests/unit/test_reliability.cpp, tests/long/test_reliability_long.cpp):
+// a temporary copy of damBreakObstacle's dictionaries, seeded in memory into 0/, run through runSolver.
+#include "core/Error.hpp"
+#include "io/StateFile.hpp"
+#include "io/TimeDirectories.hpp"
+#include "run/CaseSetup.hpp"
+#include "run/Solver.hpp"
+
+#include "../common/CaseFixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+namespace sph::test {
+
+namespace fs = std::filesystem;
+
+inline std::string readText(const fs::path& f) {
+    std::ifstream is(f, std::ios::binary);
+    std::stringstream ss;
+    ss << is.rdbuf();
+    return ss.str();
+}
+
+inline void writeText(const fs::path& f, const std::string& s) {
+    std::ofstream os(f, std::ios::binary | std::ios::trunc);
+    os << s;
+}
+
+// A fresh copy of damBreakObstacle's dictionaries in a temporary directory, seeded into 0/ (in memory, as
+// sphSeed does; a hook may modify the seeded particles first).
+class ReliabilityCase : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("sphfoam_rel_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        const fs::path src = test::sourceDir() / "cases" / "damBreakObstacle";
+        fs::copy(src / "constant", dir_ / "constant", fs::copy_options::recursive);
+        fs::copy(src / "system", dir_ / "system", fs::copy_options::recursive);
+    }
+    void TearDown() override {
+        if (!HasFailure()) fs::remove_all(dir_);
+    }
+
+    // Rewrites controlDict: the keys given replace the defaults below (engine cpu, short write interval).
+    void control(const std::map<std::string, std::string>& keys) {
+        std::map<std::string, std::string> k = {{"engine", "cpu"},       {"startFrom", "startTime"},
+                                                {"endTime", "4.0"},      {"deltaT", "1.0e-4"},
+                                                {"adjustTimeStep", "yes"}, {"maxCo", "0.2"},
+                                                {"maxDeltaT", "1.0e-3"}, {"writeInterval", "0.002"}};
+        for (const auto& [key, value] : keys) k[key] = value;
+        std::string s;
+        for (const auto& [key, value] : k)
+            if (!value.empty()) s += key + ": " + value + "\n";
+        writeText(dir_ / "system" / "controlDict", s);
+    }
+
+    void seed(const std::function<void(ParticleSet<2>&, const CaseMeta&)>& modify = {}) {
+        SeededCase<2> c = seedCaseInMemory<2>(dir_);
+        if (modify) modify(c.particles, c.meta);
+        TimeState ts;
+        ts.deltaT = c.dicts.control.deltaT;
+        writeState<2>(dir_ / "0" / kStateFileName, c.particles, ts, c.meta);
+    }
+
+    // Runs sphFoam's time loop; returns the log.
+    std::string run(long chunkSteps = 50) {
+        SolverOptions opt;
+        opt.caseDir = dir_;
+        opt.chunkSteps = chunkSteps;
+        std::ostringstream log;
+        try {
+            runSolver(opt, log);
+        } catch (...) {
+            lastLog_ = log.str();
+            throw;
+        }
+        lastLog_ = log.str();
+        return lastLog_;
+    }
+
+    struct State {
+        ParticleSet<2> ps;
+        TimeState ts;
+        CaseMeta meta;
+    };
+    State latest() const {
+        auto times = listTimeDirectories(dir_);
+        EXPECT_FALSE(times.empty());
+        return read(times.back().path / kStateFileName);
+    }
+    static State read(const fs::path& f) {
+        State s;
+        readState<2>(f, s.ps, s.ts, s.meta);
+        return s;
+    }
+
+    fs::path dir_;
+    std::string lastLog_;
+};
+
+inline void expectIdentical(const ParticleSet<2>& a, const ParticleSet<2>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(a.x[k], b.x[k]) << "x" << k;
+        EXPECT_EQ(a.v[k], b.v[k]) << "v" << k;
+    }
+    EXPECT_EQ(a.rho, b.rho);
+    EXPECT_EQ(a.e, b.e);
+    EXPECT_EQ(a.m, b.m);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.id, b.id);
+}
+
+inline void expectIdentical(const TimeState& a, const TimeState& b) {
+    EXPECT_EQ(a.time, b.time);
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_EQ(a.deltaT, b.deltaT);
+}
+
+} // namespace sph::test
