@@ -1,4 +1,5 @@
 #include "run/Solver.hpp"
+#include "run/StopSignal.hpp"
 #include "core/Error.hpp"
 #include "engines/Engine.hpp"
 #include "io/AtomicFile.hpp"
@@ -27,46 +28,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Set by the SIGINT/SIGTERM handler (or requestSolverStop); the time loop polls it between advance chunks.
-// A lock-free atomic is async-signal-safe.
-std::atomic<int> gStopSignal{0};
-static_assert(std::atomic<int>::is_always_lock_free);
-
-extern "C" void onStopSignal(int sig) { gStopSignal.store(sig, std::memory_order_relaxed); }
-
-std::string signalName(int sig) {
-    return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : fmt::format("signal {}", sig);
-}
-
-// Installs the stop handler for SIGINT and SIGTERM for the lifetime of the object and restores the previous
-// handlers after. SA_RESETHAND: a second signal gets the default action, so a second Ctrl-C still kills a run
-// that hangs in a write. SA_RESTART: interrupted file writes are resumed rather than failed.
-class StopSignalGuard {
-  public:
-    explicit StopSignalGuard(bool install) : installed_(install) {
-        if (!installed_) return;
-        struct sigaction sa {};
-        sa.sa_handler = onStopSignal;
-        sigemptyset(&sa.sa_mask);
-        sa.sa_flags = SA_RESTART | SA_RESETHAND;
-        sigaction(SIGINT, &sa, &oldInt_);
-        sigaction(SIGTERM, &sa, &oldTerm_);
-    }
-    ~StopSignalGuard() {
-        if (installed_) {
-            sigaction(SIGINT, &oldInt_, nullptr);
-            sigaction(SIGTERM, &oldTerm_, nullptr);
-        }
-        gStopSignal.store(0); // a request is consumed by the run it stopped (or that ended anyway)
-    }
-    StopSignalGuard(const StopSignalGuard&) = delete;
-    StopSignalGuard& operator=(const StopSignalGuard&) = delete;
-
-  private:
-    bool installed_;
-    struct sigaction oldInt_ {}, oldTerm_ {};
-};
 
 struct StartPoint {
     fs::path stateFile;
@@ -434,8 +395,6 @@ template <int D> class TimeLoop {
 };
 
 } // namespace
-
-void requestSolverStop(int signal) { gStopSignal.store(signal == 0 ? SIGTERM : signal); }
 
 void runSolver(const SolverOptions& opt, std::ostream& log) {
     StopSignalGuard guard(opt.handleSignals);
