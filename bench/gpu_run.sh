@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize seed scale2d scale3d big   (default: all). Logs go to $OUT (or ./gpu-out).
+# stages: build tests sanitize seed scale2d scale3d tune profile forceab big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -23,7 +23,7 @@ if has tests; then
 fi
 if has sanitize; then
   log sanitize
-  for tool in memcheck racecheck; do
+  for tool in memcheck racecheck initcheck; do
     compute-sanitizer --tool $tool --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D' > "$OUTDIR/sanitizer-$tool.log" 2>&1
     echo "$tool rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool.log" | tail -1)"
   done
@@ -55,8 +55,18 @@ if has profile; then
   ncu $M --kernel-name regex:'kForce|kDrift|kCorrect' --launch-skip 30 --launch-count 6 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.1 2>&1 | grep -E "k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-3d.txt"
   cat "$OUTDIR"/ncu-*.txt | cut -c1-150
 fi
+if has forceab; then
+  log forceab
+  # The one-thread force kernel: register cap (blocks of 128 per SM) x cells per reach, with density diffusion.
+  for r in 2 3; do for mb in 1 10 12; do
+    echo "2D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done; done 2>&1 | tee "$OUTDIR/forceab.log"
+fi
 if has big; then
   log big
   $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.0011 -seconds 2 2>&1 | tee "$OUTDIR/bench-big.log"
 fi
 log done
+# The device tool returns only a few files: pack every log into one archive.
+(cd "$OUTDIR" && tar czf gpu-logs.tgz --exclude gpu-logs.tgz . 2>/dev/null && find . -type f ! -name gpu-logs.tgz -delete)

@@ -85,14 +85,22 @@ template <int D> void scaling(const CommandLine& cmd) {
     double seconds = std::stod(cmd.get("-seconds", "1.5"));
     bool withCpu = cmd.has("-cpu");
     EngineChoice which = withCpu ? EngineChoice::cpu : EngineChoice::cuda;
-    fmt::print("Scaling {}D, DualSPHysics settings (Wendland C2, h = {} dx, leapfrog: one force evaluation per step), "
-               "engine {}\n",
-               D, D == 2 ? "sqrt(2)" : "sqrt(3)", withCpu ? "cpu" : "cuda");
+    // DualSPHysics's example cases use its density diffusion term 2 (Fourtakas et al. 2019) with delta = 0.1.
+    const std::string diffusion = cmd.get("-diffusion", "fourtakas2019");
+    DensityDiffusionType ddt = DensityDiffusionType::fourtakas2019;
+    if (diffusion == "none") ddt = DensityDiffusionType::none;
+    else if (diffusion == "molteni2009") ddt = DensityDiffusionType::molteni2009;
+    else if (diffusion != "fourtakas2019") throw Error("sphBenchmark: -diffusion must be none, molteni2009 or fourtakas2019");
+    fmt::print("Scaling {}D, DualSPHysics settings (Wendland C2, h = {} dx, density diffusion {} delta 0.1, leapfrog: "
+               "one force evaluation per step), engine {}\n",
+               D, D == 2 ? "sqrt(2)" : "sqrt(3)", diffusion, withCpu ? "cpu" : "cuda");
     fmt::print("{:>10} {:>8} {:>10} {:>12} {:>10} {:>9} {:>9}\n", "N", "nbrs", "steps/s", "part-steps/s", "B/part",
                "setup s", "steps");
     std::vector<std::string> rows;
     for (double dx : spacings) {
         BenchmarkCase<D> c = makeDamBreakBenchmark<D>(dx);
+        c.settings.params.densityDiffusion = ddt;
+        c.settings.params.delta = 0.1;
         const std::size_t n = c.particles.size();
         double nb = meanNeighbours<D>(c.particles, c.settings.params.kernel.radius, std::max<std::size_t>(1, n / 20000));
         // A short probe run sizes the timed run to about `seconds` of work.
@@ -102,9 +110,9 @@ template <int D> void scaling(const CommandLine& cmd) {
         double sps = t.steps / t.run;
         fmt::print("{:>10} {:>8.1f} {:>10.1f} {:>12.4g} {:>10.1f} {:>9.3f} {:>9}\n", n, nb, sps, sps * double(n),
                    t.bytesPerParticle, t.setup, t.steps);
-        rows.push_back(fmt::format("| {} | {} | dam break {}D (DualSPHysics settings, dx = {} m) | {} | {:.1f} | {:.1f} | "
+        rows.push_back(fmt::format("| {} | {} | dam break {}D (DualSPHysics settings, {}, dx = {} m) | {} | {:.1f} | {:.1f} | "
                                    "{:.3g} | {:.1f} B/particle | {} |",
-                                   withCpu ? "CPU" : cudaDeviceName(), today(), D, dx, n, nb, sps, sps * double(n),
+                                   withCpu ? "CPU" : cudaDeviceName(), today(), D, diffusion, dx, n, nb, sps, sps * double(n),
                                    t.bytesPerParticle, SPHFOAM_GIT_COMMIT));
     }
     for (const auto& r : rows) fmt::print("{}\n", r);
@@ -118,6 +126,7 @@ int main(int argc, char** argv) {
                          "'sphBenchmark -mode scaling -dim 2|3 [-dx a,b,c] [-seconds s] [-cpu]'.",
                          {{"-mode", "seed|scaling"}, {"-steps", "steps of the seed benchmark (250)"},
                           {"-dim", "2|3 for scaling"}, {"-dx", "comma-separated spacings (m)"},
+                          {"-diffusion", "none|molteni2009|fourtakas2019 (default) for scaling"},
                           {"-seconds", "target timed seconds per size"}},
                          {{"-cpu", "scaling on the CPU engine instead of CUDA"}}};
     return runTool(argc, argv, tool, [](const CommandLine& cmd) {

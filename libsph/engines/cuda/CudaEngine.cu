@@ -43,7 +43,7 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     // reach + skin at the last sort. R = 2: fewer candidates per particle (measured faster in 2D and 3D, NOTES.md).
     // SPHFOAM_CELLS_PER_REACH=1 selects cells one reach wide (less cell-table memory).
     v_.cellsPerReach = 2;
-    if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::atoi(env) == 2 ? 2 : 1;
+    if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
                                      (reach + skin) / v_.cellsPerReach * (1 + 1e-5)); // float-rounding margin
     numCells_ = int(v_.grid.numCells());
@@ -216,12 +216,27 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
+// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS = 10 or 12 blocks of 128 per SM;
+// default: none), for the benchmarks.
+int forceMinBlocks() {
+    static const int minBlocks = [] {
+        const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
+        int b = env ? std::atoi(env) : 1;
+        return b == 10 || b == 12 ? b : 1;
+    }();
+    return minBlocks;
+}
+
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
     static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce, int onlyIf) {
-        if constexpr (TPP == 1)
-            kForceThread<D><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-        else
+        if constexpr (TPP == 1) {
+            switch (forceMinBlocks()) {
+            case 10: kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
+            case 12: kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
+            default: kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
+            }
+        } else
             kForce<D, TPP><<<blocks((long long)n * TPP), kForceBlock, 0, s>>>(v, a, b, reduce, onlyIf);
     }
 };

@@ -79,8 +79,11 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
 
 // One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
 // below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue traffic.
-template <int D> __global__ void __launch_bounds__(128) kForceThread(DeviceView<D> v, float4* Ra, float4* Rb,
-                                                                      int reduceDt, int onlyIfRatesInvalid) {
+// MinBlocks > 1 caps the registers so that MinBlocks blocks of 128 threads fit on an SM (occupancy against
+// spills; measured in bench/NOTES.md, v6).
+template <int D, int MinBlocks = 1>
+__global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt,
+                                                               int onlyIfRatesInvalid) {
     const Control* ctrl = v.ctrl;
     if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
