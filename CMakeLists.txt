@@ -31,6 +31,31 @@ message(STATUS "sphFoam: CUDA engine ${SPHFOAM_HAVE_CUDA}")
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# MPI is optional: with it sphFoam runs decomposed (sphFoam -parallel under mpirun, libsph/parallel);
+# without it everything else builds and -parallel reports that it is missing. SPHFOAM_MPI=OFF forces it off.
+option(SPHFOAM_MPI "Build sphFoam -parallel when an MPI library is found" ON)
+set(SPHFOAM_HAVE_MPI OFF)
+if(SPHFOAM_MPI)
+  # FindMPI stops the whole configure with an error where the compiler wrapper exists but its headers do not
+  # (Debian: openmpi-bin without libopenmpi-dev), so the wrapper must first compile an #include <mpi.h>.
+  find_program(SPHFOAM_MPICXX NAMES mpicxx mpic++ mpiCC)
+  set(SPHFOAM_MPI_PROBE_RC 1)
+  if(SPHFOAM_MPICXX)
+    file(WRITE ${CMAKE_BINARY_DIR}/CMakeFiles/sphfoam_mpi_probe.cpp "#include <mpi.h>\nint main() { return 0; }\n")
+    execute_process(COMMAND ${SPHFOAM_MPICXX} -fsyntax-only ${CMAKE_BINARY_DIR}/CMakeFiles/sphfoam_mpi_probe.cpp
+                    RESULT_VARIABLE SPHFOAM_MPI_PROBE_RC OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(SPHFOAM_MPI_PROBE_RC EQUAL 0)
+    set(MPI_CXX_SKIP_MPICXX TRUE) # the C API only; the deprecated C++ bindings are not used
+    find_package(MPI COMPONENTS CXX)
+    if(MPI_CXX_FOUND)
+      set(SPHFOAM_HAVE_MPI ON)
+    endif()
+  else()
+    message(STATUS "sphFoam: no MPI compiler wrapper that finds mpi.h (Debian: openmpi-bin libopenmpi-dev)")
+  endif()
+endif()
+message(STATUS "sphFoam: MPI (-parallel) ${SPHFOAM_HAVE_MPI}")
 # yaml-cpp 0.7 (Debian 12) exports "yaml-cpp", 0.8 exports "yaml-cpp::yaml-cpp".
 if(TARGET yaml-cpp::yaml-cpp)
   set(SPHFOAM_YAML_TARGET yaml-cpp::yaml-cpp)
@@ -51,6 +76,12 @@ endif()
 add_subdirectory(libsph)
 add_subdirectory(applications)
 add_subdirectory(utilities)
+
+# libFuzzer targets for the dictionary and restart-file readers (tests/fuzz, docs/RELIABILITY.md); clang++ only.
+option(SPHFOAM_FUZZ "Build the libFuzzer targets fuzzDictionary and fuzzStateFile (needs clang++)" OFF)
+if(SPHFOAM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -24,7 +24,7 @@ fi
 if has sanitize; then
   log sanitize
   for tool in memcheck racecheck initcheck; do
-    compute-sanitizer --tool $tool --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D' > "$OUTDIR/sanitizer-$tool.log" 2>&1
+    compute-sanitizer --tool $tool --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaRestart.*' > "$OUTDIR/sanitizer-$tool.log" 2>&1
     echo "$tool rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool.log" | tail -1)"
   done
 fi
@@ -49,11 +49,13 @@ if has tune; then
 fi
 if has profile; then
   log profile
-  M="--metrics gpu__time_duration.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,sm__throughput.avg.pct_of_peak_sustained_elapsed,l1tex__throughput.avg.pct_of_peak_sustained_elapsed,dram__bytes.sum"
-  ncu $M --launch-skip 300 --launch-count 14 $B/applications/sphBenchmark -mode seed 2>&1 | grep -E "^  [a-zA-Z_]|k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-seed.txt"
-  ncu $M --kernel-name regex:'kForce|kDrift|kCorrect' --launch-skip 30 --launch-count 6 $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.000625 -seconds 0.1 2>&1 | grep -E "k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-2d.txt"
-  ncu $M --kernel-name regex:'kForce|kDrift|kCorrect' --launch-skip 30 --launch-count 6 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.1 2>&1 | grep -E "k[A-Z][a-zA-Z]+|gpu__time|dram__|sm__|l1tex" | sed 's/(DeviceView<.*//' > "$OUTDIR/ncu-3d.txt"
-  cat "$OUTDIR"/ncu-*.txt | cut -c1-150
+  # The first force launch of a run: later launches in a graph may be halted (they return at once after a
+  # re-sort request or at the target), which is what the first version of this stage measured by mistake.
+  S="--section SpeedOfLight --section MemoryWorkloadAnalysis --section ComputeWorkloadAnalysis --section Occupancy --section WarpStateStats --section LaunchStats"
+  ncu $S --kernel-name regex:kForceThread --launch-skip 0 --launch-count 1 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.1 > "$OUTDIR/ncu-3d.txt" 2>&1
+  ncu $S --kernel-name regex:kForceThread --launch-skip 0 --launch-count 1 $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.000625 -seconds 0.1 > "$OUTDIR/ncu-2d.txt" 2>&1
+  grep -E "Duration|Throughput|Registers|Achieved Occupancy|Theoretical Occupancy|Stall|Warp Cycles|L1/TEX Hit|L2 Hit|Issued|Executed Ipc|Mem Busy|Max Bandwidth|Block Limit" "$OUTDIR/ncu-3d.txt" | head -40
+  grep -E "Duration|Compute \(SM\) Throughput|Memory Throughput|Achieved Occupancy|L1/TEX Hit|Executed Ipc" "$OUTDIR/ncu-2d.txt" | head -10
 fi
 if has forceab; then
   log forceab

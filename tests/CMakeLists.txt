@@ -29,6 +29,11 @@ if(GPU_TESTS)
   gtest_discover_tests(sphGpuTests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 endif()
 
+# MPI tests (label mpi): decomposed runs under mpirun, where sphFoam -parallel is built (tests/mpi).
+if(TARGET sphParallel)
+  add_subdirectory(mpi)
+endif()
+
 # Script tests (end to end, VTK read-back): tests/e2e/*.sh, each run with the source and build dirs.
 # They build nothing: helpers such as writeVtkSample are ordinary targets of the normal build. Exit code 77
 # means a prerequisite (e.g. python3-vtk9) is missing and is reported as skipped.

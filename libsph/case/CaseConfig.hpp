@@ -80,11 +80,17 @@ struct Box {
 
 struct BoundaryShape {
     enum class Type { box, polyline };
+    // Which way the extra layers of a multi-layer boundary grow from the seeded line or surface: for a polyline
+    // to the left or right of the direction from one point to the next; for a box outward or inward.
+    enum class LayerSide { left, right, outside, inside };
     std::string name;
     Type type = Type::polyline;
     Box box;                  // for type box: the outline (2D) or the surface (3D) is seeded
     std::vector<Point3> points; // for type polyline (2D only): vertices joined by straight segments
-    double spacing = 0;       // m, boundary-particle spacing
+    double spacing = 0;       // m, boundary-particle spacing (also the distance between layers)
+    int layers = 1;           // -, rows of boundary particles (dynamic boundaries need the kernel support, 2h)
+    LayerSide layerSide = LayerSide::outside; // box: outside | inside; polyline: left | right (no default)
+    bool openTop = false;     // box only: leave out the top face (y = max), an open tank
 };
 
 // system/seedDict
@@ -95,6 +101,7 @@ struct SeedDict {
     std::vector<Box> fluidBlocks;   // m
     std::vector<BoundaryShape> boundaries;
     bool hydrostatic = true;        // hydrostatic initial pressure P = rho0 g (H - y)
+    bool hydrostaticBoundaries = false; // boundary particles too (dynamic boundaries), P = rho0 g max(0, H - y)
     std::optional<double> freeSurface; // m, level of the free surface; default: top of the highest block
 };
 

@@ -27,12 +27,25 @@ Box readBox(Dictionary& d, const std::string& name, int dimension) {
 }
 
 BoundaryShape readBoundary(Dictionary& d, int dimension) {
-    d.allowKeys({"name", "type", "spacing", "points", "min", "max"});
+    d.allowKeys({"name", "type", "spacing", "points", "min", "max", "layers", "layerSide", "openTop"});
     BoundaryShape s;
     s.name = d.word("name");
     s.type = d.choice<BoundaryShape::Type>(
         "type", {{"polyline", BoundaryShape::Type::polyline}, {"box", BoundaryShape::Type::box}});
     s.spacing = d.number("spacing", Range::positive());
+    s.layers = static_cast<int>(d.integer("layers", 1, Range::closed(1, 1000)));
+    using Side = BoundaryShape::LayerSide;
+    if (s.type == BoundaryShape::Type::polyline) {
+        // No default: which side is the fluid's depends on the order of the points.
+        if (s.layers > 1 || d.has("layerSide"))
+            s.layerSide = d.choice<Side>("layerSide", {{"left", Side::left}, {"right", Side::right}});
+        if (d.has("openTop"))
+            throw d.error("openTop", "belongs to type box; a polyline is open where its points end");
+    } else {
+        s.layerSide = d.choice<Side>("layerSide", Side::outside,
+                                     {{"outside", Side::outside}, {"inside", Side::inside}});
+        s.openTop = d.boolean("openTop", false);
+    }
     if (s.type == BoundaryShape::Type::polyline) {
         if (dimension == 3)
             throw d.error("type", "polyline boundaries are 2D only; in 3D use type box");
@@ -110,8 +123,12 @@ SeedDict readSeedDict(const fs::path& caseDir) {
         s.boundaries.push_back(readBoundary(b, D));
 
     Dictionary hydro = d.subDict("hydrostatic");
-    hydro.allowKeys({"enabled", "freeSurface"});
+    hydro.allowKeys({"enabled", "freeSurface", "boundaries"});
     s.hydrostatic = hydro.boolean("enabled", s.hydrostatic);
+    s.hydrostaticBoundaries = hydro.boolean("boundaries", s.hydrostaticBoundaries);
+    if (s.hydrostaticBoundaries && !s.hydrostatic)
+        throw hydro.error("boundaries",
+                          "needs enabled: yes (the boundary density continues the fluid's profile)");
     s.freeSurface = hydro.optionalNumber("freeSurface");
     hydro.finish();
 

@@ -2,6 +2,8 @@
 // The engine interface: one call advances the whole particle system by many steps. Engines own the device
 // (or host) arrays, the neighbour search and the reductions; the physics they call lives in libsph/physics.
 #include "case/CaseConfig.hpp"
+#include "core/Error.hpp"
+#include "particles/CarriedState.hpp"
 #include "particles/ParticleSet.hpp"
 #include "physics/SphParams.hpp"
 #include <memory>
@@ -10,36 +12,51 @@
 namespace sph {
 
 template <int D> struct EngineSettings {
-    SphParams<D, double> params;  // converted to float by the CUDA engine
+    SphParams<D, double> params; // converted to float by the CUDA engine
     IntegratorType integrator = IntegratorType::predictorCorrector;
     NeighbourSearch neighbourSearch = NeighbourSearch::cellList;
     bool adjustTimeStep = true;
-    double maxCo = 0.2;           // -, CFL number
-    double deltaT = 1e-4;         // s, fixed step (or the first one when adjusting)
-    double maxDeltaT = 1e30;      // s
-    double minDeltaT = 1e-12;     // s, a step below this is a numerical fault
-    double rhoMinFactor = 0.5;    // fault when rho < rhoMinFactor * rho0 ...
-    double rhoMaxFactor = 2.0;    // ... or rho > rhoMaxFactor * rho0
-    double verletSkin = 0.1;      // -, skin as a fraction of the kernel radius (CUDA engine)
-    CaseMeta meta;                // domain used for the cell grid
+    double maxCo = 0.2;        // -, CFL number
+    double deltaT = 1e-4;      // s, fixed step (or the first one when adjusting)
+    double maxDeltaT = 1e30;   // s
+    double minDeltaT = 1e-12;  // s, a step below this is a numerical fault
+    double rhoMinFactor = 0.5; // fault when rho < rhoMinFactor * rho0 ...
+    double rhoMaxFactor = 2.0; // ... or rho > rhoMaxFactor * rho0
+    double verletSkin = 0.1;   // -, skin as a fraction of the kernel radius (CUDA engine)
+    CaseMeta meta;             // domain used for the cell grid
 };
 
 struct AdvanceResult {
-    long steps = 0;         // steps taken by this call
-    bool fault = false;     // a NaN/Inf, density out of band or collapsing step was detected
+    long steps = 0;     // steps taken by this call
+    bool fault = false; // a NaN/Inf, density out of band or collapsing step was detected
     std::string faultMessage;
 };
 
 struct Diagnostics {
-    double fluidMass = 0;      // kg (2D: kg/m)
+    double fluidMass = 0; // kg (2D: kg/m)
     double momentum[3] = {0, 0, 0};
-    double kineticEnergy = 0;  // J
-    double internalEnergy = 0; // J
+    double kineticEnergy = 0;   // J
+    double internalEnergy = 0;  // J
     double potentialEnergy = 0; // J, -m g.x
     double totalEnergy() const { return kineticEnergy + internalEnergy + potentialEnergy; }
     double minRho = 0, maxRho = 0;
     double maxSpeed = 0;
 };
+
+// The hook of the domain decomposition (libsph/parallel, sphFoam -parallel). An engine given one integrates
+// the particles passed to setState (this rank's own) and, before every rate evaluation, lets refresh() append
+// halo copies of other ranks' particles behind them, which it reads as neighbours but never integrates; it
+// sums each particle's neighbours in increasing id order (the serial order) and makes the step size and the
+// fault test global. Serial runs set none.
+template <int D> class HaloExchange {
+  public:
+    virtual ~HaloExchange() = default;
+    virtual void refresh(ParticleSet<D>& ps) = 0;  // ps: the setState particles first; resized
+    virtual double globalMinDeltaT(double dt) = 0; // s, min over ranks; NaN when any rank's is NaN
+    virtual bool anyFault(bool localFault) = 0;    // whether any rank found a fault this step
+};
+// AdvanceResult::faultMessage on the ranks that stopped for another rank's fault.
+inline constexpr const char* kFaultOnAnotherRank = "numerical fault on another rank";
 
 template <int D> class Engine {
   public:
@@ -52,8 +69,26 @@ template <int D> class Engine {
     // steps were taken, whichever comes first.
     virtual AdvanceResult advance(double tTarget, long maxSteps) = 0;
     virtual Diagnostics diagnostics() = 0;
+    // Whether the integrator carries state from one step into the next beyond the particle set (leapfrog:
+    // the rates of its last evaluation). A restart without it is close to, but not bit-identical with, an
+    // uninterrupted run.
+    virtual bool carriesStateBetweenSteps() const = 0;
+    // That carried state, in the particle order of setState; empty when nothing is carried (yet).
+    virtual CarriedState<D> exportCarried() = 0;
+    // Restores what exportCarried gave, after setState with the same particles in the same order. An empty
+    // c leaves the engine as setState did (the rates are evaluated afresh); it is ignored by integrators that
+    // carry nothing. Throws Error when the size does not match.
+    virtual void importCarried(const CarriedState<D>& c) = 0;
+    // The number of fluid particles outside EngineSettings::meta's domain now: cheap (no state download), so
+    // the solver can check between writes and remove them (getState, setState) only when there are any.
+    virtual std::size_t fluidOutsideDomain() = 0;
     // Approximate device/host bytes held per particle, for the benchmark report.
     virtual double bytesPerParticle() const = 0;
+    // Runs this engine as one rank of a decomposition (null: serial). Engines without support throw.
+    virtual void setHaloExchange(HaloExchange<D>* h) {
+        if (h)
+            throw Error("the " + name() + " engine does not run with -parallel yet (use engine cpu)");
+    }
 };
 
 // Whole-system diagnostics from a host particle set; both engines report through this so the numbers are

@@ -37,7 +37,10 @@ void NeighbourList<D>::fill(std::size_t n, Visit&& visitCandidates, const std::a
         std::uint32_t* out = list_.data() + offsets_[i];
         std::uint32_t c = 0;
         forNeighbours(i, [&](std::uint32_t j) { out[c++] = j; });
-        std::sort(out, out + c);
+        if (key_)
+            std::sort(out, out + c, [k = key_](std::uint32_t a, std::uint32_t b) { return k[a] < k[b]; });
+        else
+            std::sort(out, out + c);
     }
 }
 

@@ -16,6 +16,10 @@ template <int D> class NeighbourList {
     void buildCellList(const std::array<const double*, D>& x, std::size_t n, double radius,
                        const double* domainMin, const double* domainMax);
     void buildAllPairs(const std::array<const double*, D>& x, std::size_t n, double radius);
+    // Later builds list each particle's neighbours in increasing key[j] (n entries, read during the build)
+    // instead of increasing j; null restores index order. A rank of a decomposition passes the ids, so its
+    // sums run in the serial order.
+    void setOrderKey(const std::int64_t* key) { key_ = key; }
 
     std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
     int numNeighbours(std::size_t i) const { return int(offsets_[i + 1] - offsets_[i]); }
@@ -27,6 +31,7 @@ template <int D> class NeighbourList {
   private:
     template <class Visit> void fill(std::size_t n, Visit&& visitCandidates, const std::array<const double*, D>& x,
                                      double radius);
+    const std::int64_t* key_ = nullptr;
     std::vector<std::uint64_t> offsets_;
     std::vector<std::uint32_t> list_;
     // cell-list scratch, kept between builds to avoid reallocation

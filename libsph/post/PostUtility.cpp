@@ -13,7 +13,8 @@ UtilityArgs parseUtilityArgs(int argc, char** argv) {
         if (arg == "-help" || arg == "--help") {
             a.help = true;
         } else if (arg == "-case") {
-            if (i + 1 >= argc) throw Error("option -case needs a directory");
+            if (i + 1 >= argc)
+                throw Error("option -case needs a directory");
             a.caseDir = argv[++i];
         } else {
             throw Error("unknown option '" + arg + "' (see -help)");
@@ -23,22 +24,28 @@ UtilityArgs parseUtilityArgs(int argc, char** argv) {
 }
 
 std::string probesTable(const std::vector<Point3>& positions, const std::vector<double>& times,
-                        const std::vector<std::vector<double>>& rows) {
+                        const std::vector<std::vector<double>>& rows, const std::vector<std::string>& notes) {
     std::string out;
     auto it = std::back_inserter(out);
+    for (const auto& n : notes)
+        fmt::format_to(it, "# {}\n", n);
     for (std::size_t i = 0; i < positions.size(); ++i)
         fmt::format_to(it, "# Probe {} ({} {} {})\n", i, positions[i][0], positions[i][1], positions[i][2]);
     fmt::format_to(it, "# {:>14}", "Time");
-    for (std::size_t i = 0; i < positions.size(); ++i) fmt::format_to(it, " {:>15}", i);
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        fmt::format_to(it, " {:>15}", i);
     out += '\n';
     for (std::size_t r = 0; r < times.size(); ++r) {
         fmt::format_to(it, "{:>16.10g}", times[r]);
-        for (double v : rows[r]) fmt::format_to(it, " {:>15.8g}", v);
+        for (double v : rows[r])
+            fmt::format_to(it, " {:>15.8g}", v);
         out += '\n';
     }
     return out;
 }
 
-void printFatalError(const std::string& message) { std::cerr << "--> sphFoam FATAL ERROR: " << message << '\n'; }
+void printFatalError(const std::string& message) {
+    std::cerr << "--> sphFoam FATAL ERROR: " << message << '\n';
+}
 
 } // namespace sph

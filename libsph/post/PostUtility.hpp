@@ -23,9 +23,7 @@ UtilityArgs parseUtilityArgs(int argc, char** argv);
 
 // The D of a ParticleSet<D> type, for the generic lambdas given to forEachTimeState.
 template <class PS> struct ParticleSetDimension;
-template <int D> struct ParticleSetDimension<ParticleSet<D>> {
-    static constexpr int value = D;
-};
+template <int D> struct ParticleSetDimension<ParticleSet<D>> { static constexpr int value = D; };
 template <class PS>
 inline constexpr int particleSetDimension = ParticleSetDimension<std::remove_cvref_t<PS>>::value;
 
@@ -60,9 +58,11 @@ template <class F> std::size_t forEachTimeState(const std::filesystem::path& cas
 //   ...
 //   #       Time       0       1 ...
 //   <time> <value of probe 0> <value of probe 1> ...
-// rows[i] holds one value per probe for times[i].
+// rows[i] holds one value per probe for times[i]. Each of `notes` is written first as a "# <note>" line (what
+// was sampled and how it was averaged); readers of the OpenFOAM format skip '#' lines.
 std::string probesTable(const std::vector<Point3>& positions, const std::vector<double>& times,
-                        const std::vector<std::vector<double>>& rows);
+                        const std::vector<std::vector<double>>& rows,
+                        const std::vector<std::string>& notes = {});
 
 // Prints "--> sphFoam FATAL ERROR: <message>" to stderr (the one place errors reach the user).
 void printFatalError(const std::string& message);

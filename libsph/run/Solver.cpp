@@ -1,5 +1,4 @@
 #include "run/Solver.hpp"
-#include "run/StopSignal.hpp"
 #include "core/Error.hpp"
 #include "engines/Engine.hpp"
 #include "io/AtomicFile.hpp"
@@ -8,17 +7,20 @@
 #include "io/VtkWriter.hpp"
 #include "neighbours/NeighbourList.hpp"
 #include "run/CaseSetup.hpp"
+#include "run/FaultReport.hpp"
+#include "run/OutOfDomain.hpp"
+#include "run/StopSignal.hpp"
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
-#include <future>
-#include <limits>
-#include <optional>
 #include <cmath>
+#include <csignal>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 #include <fmt/ranges.h>
+#include <future>
+#include <limits>
+#include <optional>
 #include <signal.h>
 
 namespace sph {
@@ -38,7 +40,8 @@ StartPoint findStart(const fs::path& caseDir, StartFrom from) {
     auto times = listTimeDirectories(caseDir);
     if (times.empty())
         throw InputError((caseDir / "system/controlDict").string(), 0, "startFrom",
-                         "no time directory with a state file in " + caseDir.string() + " (run sphSeed first)");
+                         "no time directory with a state file in " + caseDir.string() +
+                             " (run sphSeed first)");
     if (from == StartFrom::startTime) {
         if (std::abs(times.front().time) > 1e-12)
             throw InputError((caseDir / "system/controlDict").string(), 0, "startFrom",
@@ -62,20 +65,25 @@ template <int D> class TimeLoop {
         dicts_ = readCaseDictionaries(opt_.caseDir);
         ParticleSet<D> ps;
         TimeState ts;
-        readState<D>(start_.stateFile, ps, ts, meta_);
+        CarriedState<D> carried;
+        readState<D>(start_.stateFile, ps, ts, meta_, &carried);
         settings_ = makeEngineSettings<D>(dicts_, meta_);
-        if (ts.deltaT <= 0) ts.deltaT = dicts_.control.deltaT;
+        if (ts.deltaT <= 0)
+            ts.deltaT = dicts_.control.deltaT;
         EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
         std::string note;
         auto engine = makeEngine<D>(choice, settings_, note);
         banner(ps, ts, engine->name(), choice, note);
         engine->setState(ps, ts);
+        engine->importCarried(carried);
+        warnIfNotCarried(*engine, carried, ts);
         double setupSeconds = seconds(t0);
         fmt::print(log_, "Setup (dictionaries, state, engine start) = {:.3f} s\n\n", setupSeconds);
 
         series_.emplace(opt_.caseDir / "VTK" / (caseName() + ".vtk.series"));
         VtkSeries& series = *series_;
-        if (ts.step == 0) writeVtkOnly(ps, ts, series); // the initial state, so ParaView shows t = 0 too
+        if (ts.step == 0)
+            writeVtkOnly(ps, ts, series); // the initial state, so ParaView shows t = 0 too
 
         const auto& cd = dicts_.control;
         long stepsLeft = cd.maxSteps ? *cd.maxSteps : std::numeric_limits<long>::max();
@@ -87,7 +95,8 @@ template <int D> class TimeLoop {
         double simStart = ts.time;
         long chunkSteps = std::max<long>(1, opt_.chunkSteps);
         while (ts.time < cd.endTime - 1e-12 && stepsLeft > 0) {
-            double next = std::min(cd.endTime, (std::floor(ts.time / cd.writeInterval + 1e-9) + 1) * cd.writeInterval);
+            double next =
+                std::min(cd.endTime, (std::floor(ts.time / cd.writeInterval + 1e-9) + 1) * cd.writeInterval);
             // Advance toward the next write time in chunks, so a stop request is seen quickly: the first of
             // chunkSteps steps, the following sized from the measured step time to take about chunkSeconds of
             // wall time (at most maxChunkSteps, so a fast GPU engine is not held back by per-call overhead).
@@ -103,31 +112,45 @@ template <int D> class TimeLoop {
                 const double chunkWall = seconds(c0);
                 stepsLeft -= r.steps;
                 intervalSteps += r.steps;
-                if (r.fault || r.steps < chunk || stepsLeft <= 0) break; // fault, landed on next, or budget spent
+                if (r.fault || r.steps < chunk || stepsLeft <= 0)
+                    break; // fault, landed on next, or budget spent
+                // Fluid outside the domain between writes: counted (cheap), removed; too many: write, stop.
+                if (engine->fluidOutsideDomain() > 0 && removeBetweenWrites(*engine, ps, ts)) {
+                    interrupted = true;
+                    break;
+                }
                 if (gStopSignal.load(std::memory_order_relaxed) != 0) {
                     interrupted = true;
                     break;
                 }
                 if (r.steps > 0 && chunkWall > 0) {
                     const double perStep = chunkWall / double(r.steps);
-                    const double want = std::min(opt_.chunkSeconds / perStep, double(std::max<long>(1, opt_.maxChunkSteps)));
+                    const double want =
+                        std::min(opt_.chunkSeconds / perStep, double(std::max<long>(1, opt_.maxChunkSteps)));
                     chunkSteps = std::max<long>(1, long(want));
                 }
             }
             double advanceSeconds = seconds(w0);
             stepsDone += intervalSteps;
             engine->getState(ps, ts);
-            if (r.fault) handleFault(ps, ts, r); // throws
-            const std::size_t removed = removeOutOfDomain(ps, ts);
-            if (removed > 0) engine->setState(ps, ts); // only then: setState resets engine-held rates
-            const bool tooMany = double(removedTotal_) > cd.maxOutOfDomainFraction * double(initialFluid_);
+            if (r.fault)
+                handleFault(ps, ts, r); // throws
+            CarriedState<D> carriedNow = engine->exportCarried();
+            if (removeFluidOutsideDomain<D>(ps, carriedNow, meta_, ts.time, removedTotal_, log_) > 0) {
+                engine->setState(ps, ts); // only then, and with the carried state put back after it
+                engine->importCarried(carriedNow);
+            }
+            const bool tooMany = tooManyRemoved();
             const int sig = gStopSignal.load(std::memory_order_relaxed);
             // The files are written by a background task while the engine goes on to the next write time; the
             // previous write must have finished (and its errors surface) first. A write before stopping is
             // waited for, so it is complete (or its error reported) before the run ends.
             finishPendingWrite();
-            pending_ = std::async(std::launch::async, [this, snapshot = ps, ts, &series] { writeTime(snapshot, ts, series); });
-            if (tooMany || sig != 0) finishPendingWrite();
+            pending_ = std::async(std::launch::async,
+                                  [this, snapshot = ps, carriedSnapshot = std::move(carriedNow), ts,
+                                   &series] { writeTime(snapshot, carriedSnapshot, ts, series); });
+            if (tooMany || sig != 0)
+                finishPendingWrite();
             lastGood_ = ps;
             lastGoodTs_ = ts;
             double wall = seconds(loopStart);
@@ -136,24 +159,29 @@ template <int D> class TimeLoop {
             double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
             Diagnostics dg = computeDiagnostics(ps, settings_.params.g);
             fmt::print(log_, "Time = {}\n", timeName(ts.time));
-            fmt::print(log_, "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
+            fmt::print(log_,
+                       "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
                        ts.deltaT, intervalSteps, ts.step, rate, eta);
             fmt::print(log_, "mass = {:.10g}  E = {:.8g} J  rho = [{:.6g}, {:.6g}]  |v|max = {:.4g} m/s\n",
                        dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
-            fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0), std::round(seconds(t0)));
+            fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
+                       std::round(seconds(t0)));
             log_.flush(); // log.sphFoam is followed with tail -f
             if (tooMany) {
-                fmt::print(log_, "--> {} of {} initial fluid particles have left the domain (limit "
-                                 "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
+                fmt::print(log_,
+                           "--> {} of {} initial fluid particles have left the domain (limit "
+                           "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
                            removedTotal_, initialFluid_, cd.maxOutOfDomainFraction, timeName(ts.time));
-                throw Error(fmt::format("{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
-                                        "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
-                                        removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
-                                        cd.maxOutOfDomainFraction, timeName(ts.time)));
+                throw Error(fmt::format(
+                    "{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
+                    "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
+                    removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
+                    cd.maxOutOfDomainFraction, timeName(ts.time)));
             }
             if (sig != 0) {
-                fmt::print(log_, "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
-                                 "latestTime.\n\n",
+                fmt::print(log_,
+                           "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
+                           "latestTime.\n\n",
                            signalName(sig), timeName(ts.time), ts.step,
                            interrupted ? " before the next write time" : "");
                 break;
@@ -163,7 +191,8 @@ template <int D> class TimeLoop {
         double loopSeconds = seconds(loopStart);
         fmt::print(log_, "Steps = {}  particle-steps/s = {:.4g}  (setup {:.3f} s excluded)\n", stepsDone,
                    loopSeconds > 0 ? double(stepsDone) * double(ps.size()) / loopSeconds : 0.0, setupSeconds);
-        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\nEnd\n", seconds(t0), std::round(seconds(t0)));
+        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\nEnd\n", seconds(t0),
+                   std::round(seconds(t0)));
     }
 
   private:
@@ -177,7 +206,8 @@ template <int D> class TimeLoop {
         if (fs::is_regular_file(zero, ec)) {
             try {
                 StateHeader h = readStateHeader(zero);
-                if (h.count > ps.size()) before = std::size_t(h.count - ps.size());
+                if (h.count > ps.size())
+                    before = std::size_t(h.count - ps.size());
             } catch (const std::exception&) {
                 // an unreadable 0/ does not stop a restart from a later time; count from the start state
             }
@@ -186,163 +216,52 @@ template <int D> class TimeLoop {
         removedTotal_ = before;
     }
 
-    // Removes the fluid particles outside the case domain (CaseMeta domainMin/domainMax) from ps, keeping the
-    // order and the ids of the others, and logs each removal. Returns how many were removed.
-    std::size_t removeOutOfDomain(ParticleSet<D>& ps, const TimeState& ts) {
-        const auto& lo = meta_.domainMin;
-        const auto& hi = meta_.domainMax;
-        bool hasDomain = false;
-        for (int k = 0; k < D; ++k) hasDomain = hasDomain || hi[k] > lo[k];
-        if (!hasDomain) return 0;
-        constexpr std::size_t kMaxLogged = 1000;
-        std::size_t j = 0, removed = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            bool out = false;
-            if (ps.kind[i] == ParticleKind::fluid)
-                for (int k = 0; k < D; ++k) out = out || !(ps.x[k][i] >= lo[k] && ps.x[k][i] <= hi[k]);
-            if (out) {
-                if (removed < kMaxLogged) {
-                    double x[D];
-                    for (int k = 0; k < D; ++k) x[k] = ps.x[k][i];
-                    fmt::print(log_, "--> out of domain: removed fluid particle id {} at x = ({:.6g}) m, time {} s\n",
-                               ps.id[i], fmt::join(x, x + D, ", "), timeName(ts.time));
-                }
-                ++removed;
-                continue;
-            }
-            if (j != i) {
-                for (int k = 0; k < D; ++k) {
-                    ps.x[k][j] = ps.x[k][i];
-                    ps.v[k][j] = ps.v[k][i];
-                }
-                ps.rho[j] = ps.rho[i];
-                ps.e[j] = ps.e[i];
-                ps.m[j] = ps.m[i];
-                ps.kind[j] = ps.kind[i];
-                ps.id[j] = ps.id[i];
-            }
-            ++j;
+    bool tooManyRemoved() const {
+        return double(removedTotal_) > dicts_.control.maxOutOfDomainFraction * double(initialFluid_);
+    }
+
+    // Between writes: the fluid particles the engine counts outside the domain are removed at once, as at a
+    // write time (the carried integrator state is filtered alike). Returns whether the limit is now exceeded.
+    bool removeBetweenWrites(Engine<D>& engine, ParticleSet<D>& ps, TimeState& ts) {
+        engine.getState(ps, ts);
+        CarriedState<D> carried = engine.exportCarried();
+        if (removeFluidOutsideDomain<D>(ps, carried, meta_, ts.time, removedTotal_, log_) > 0) {
+            engine.setState(ps, ts);
+            engine.importCarried(carried);
         }
-        if (removed == 0) return 0;
-        ps.resize(j);
-        removedTotal_ += removed;
-        if (removed > kMaxLogged) fmt::print(log_, "--> ... and {} more\n", removed - kMaxLogged);
-        fmt::print(log_, "--> out of domain: {} fluid particles removed at time {} s ({} in all, {} fluid left)\n",
-                   removed, timeName(ts.time), removedTotal_, ps.countKind(ParticleKind::fluid));
-        return removed;
+        return tooManyRemoved();
+    }
+
+    // A restart whose integrator carries state between steps (leapfrog) from a file without it (version 1, or
+    // written by another integrator) re-evaluates the rates at the stored state: say that it is not exact.
+    void warnIfNotCarried(const Engine<D>& engine, const CarriedState<D>& carried, const TimeState& ts) {
+        if (!engine.carriesStateBetweenSteps() || !carried.empty() || ts.step == 0)
+            return;
+        const StateHeader h = readStateHeader(start_.stateFile);
+        fmt::print(
+            log_,
+            "--> warning: {} (state file version {}) holds no carried integrator state; the rates "
+            "of the last step are evaluated again at the stored state, so this restart is close to but "
+            "not bit-identical with an uninterrupted run\n",
+            start_.stateFile.string(), h.version);
     }
 
     // A numerical fault: the time directories written so far are left as they are (the latest holds the last
-    // good state, also kept in lastGood_); the faulty state and a diagnostic go to postProcessing/fault/<time>/.
+    // good state, also kept in lastGood_); the faulty state and a diagnostic go to
+    // postProcessing/fault/<time>/.
     [[noreturn]] void handleFault(const ParticleSet<D>& bad, const TimeState& ts, const AdvanceResult& r) {
         finishPendingWrite(); // the last good state must be complete on disk
-        const fs::path dir = opt_.caseDir / "postProcessing" / "fault" / timeName(ts.time);
-        const double rho0 = settings_.params.eos.rho0;
-        const double lo = settings_.rhoMinFactor * rho0, hi = settings_.rhoMaxFactor * rho0;
-        // The first offending fluid particle (lowest index), as the engines report it, and how many there are.
-        std::size_t first = bad.size(), offending = 0, fastest = bad.size();
-        std::string quantity;
-        double vmax = -1;
-        for (std::size_t i = 0; i < bad.size(); ++i) {
-            if (bad.kind[i] != ParticleKind::fluid) continue;
-            bool finite = std::isfinite(bad.rho[i]) && std::isfinite(bad.e[i]);
-            double v2 = 0;
-            for (int k = 0; k < D; ++k) {
-                finite = finite && std::isfinite(bad.x[k][i]) && std::isfinite(bad.v[k][i]);
-                v2 += bad.v[k][i] * bad.v[k][i];
-            }
-            if (finite && v2 > vmax) {
-                vmax = v2;
-                fastest = i;
-            }
-            const char* what = !finite ? "non-finite value" : (bad.rho[i] < lo || bad.rho[i] > hi) ? "density out of band" : nullptr;
-            if (!what) continue;
-            if (offending++ == 0) {
-                first = i;
-                quantity = what;
-            }
-        }
-        std::string closeNote;
-        if (first == bad.size()) {
-            // Every value is finite and in band, so the time step collapsed. Its usual cause is a particle
-            // (nearly) on top of another, e.g. inside a wall: name the fluid particle closest to any other,
-            // else the fastest one.
-            NeighbourList<D> nl;
-            std::array<const double*, D> x;
-            for (int k = 0; k < D; ++k) x[k] = bad.x[k].data();
-            nl.buildCellList(x, bad.size(), meta_.dx, meta_.domainMin.data(), meta_.domainMax.data());
-            double best = 1e300;
-            std::size_t other = bad.size();
-            for (std::size_t i = 0; i < bad.size(); ++i) {
-                if (bad.kind[i] != ParticleKind::fluid) continue;
-                for (const std::uint32_t* j = nl.begin(i); j != nl.end(i); ++j) {
-                    double r2 = 0;
-                    for (int k = 0; k < D; ++k) r2 += (bad.x[k][i] - bad.x[k][*j]) * (bad.x[k][i] - bad.x[k][*j]);
-                    if (r2 < best) {
-                        best = r2;
-                        first = i;
-                        other = *j;
-                    }
-                }
-            }
-            if (first < bad.size()) {
-                quantity = "time step below minDeltaT (the fluid particle closest to another shown)";
-                closeNote = fmt::format("\nclosest   : {:.6g} m (dx = {:.6g} m) from {} particle id {}", std::sqrt(best),
-                                        meta_.dx, bad.kind[other] == ParticleKind::fluid ? "fluid" : "boundary",
-                                        bad.id[other]);
-            } else {
-                first = fastest;
-                quantity = "time step below minDeltaT (the fastest fluid particle shown)";
-            }
-        }
-        std::string particle = "none";
-        if (first < bad.size()) {
-            double x[D], v[D];
-            for (int k = 0; k < D; ++k) {
-                x[k] = bad.x[k][first];
-                v[k] = bad.v[k][first];
-            }
-            particle = fmt::format("id {}\nposition  : ({:.9g}) m\nvelocity  : ({:.9g}) m/s\nrho       : {:.9g} "
-                                   "kg/m^3 (band [{:.6g}, {:.6g}])\ne         : {:.9g} J/kg",
-                                   bad.id[first], fmt::join(x, x + D, ", "), fmt::join(v, v + D, ", "), bad.rho[first],
-                                   lo, hi, bad.e[first]) + closeNote;
-            // the same particle at the last good write, found by id
-            for (std::size_t i = 0; i < lastGood_.size(); ++i)
-                if (lastGood_.id[i] == bad.id[first]) {
-                    for (int k = 0; k < D; ++k) x[k] = lastGood_.x[k][i];
-                    particle += fmt::format("\nat the last good time: position ({:.9g}) m, rho {:.9g} kg/m^3",
-                                            fmt::join(x, x + D, ", "), lastGood_.rho[i]);
-                    break;
-                }
-        }
-        const fs::path good = opt_.caseDir / timeName(lastGoodTs_.time) / kStateFileName;
-        const std::string text = fmt::format(
-            "# sphFoam numerical fault\nmessage   : {}\nstep      : {}\ntime      : {:.12g} s\ndeltaT    : {:.6g} s\n"
-            "quantity  : {}\nparticle  : {}\noffending : {} fluid particles non-finite or out of the density band\n"
-            "lastGood  : time {} s, step {}: {}\nfaulty    : {}\n",
-            r.faultMessage, ts.step, ts.time, ts.deltaT, quantity, particle, offending, timeName(lastGoodTs_.time),
-            lastGoodTs_.step, good.string(), (dir / kStateFileName).string());
-        std::string written;
-        try {
-            writeFileAtomically(dir / "fault.txt", [&](std::ostream& os) { os << text; }, false);
-            writeState<D>(dir / kStateFileName, bad, ts, meta_);
-            written = "; diagnostic and faulty state in " + dir.string();
-            writeVtk<D>(dir / "particles.vtk", bad, settings_.params.eos, WriteFormat::ascii, ts.time);
-        } catch (const std::exception& e) {
-            written += std::string("; writing the diagnostic failed: ") + e.what();
-        }
-        fmt::print(log_, "\n--> numerical fault at step {} (time {:.6g} s): {}\n{}", ts.step, ts.time, r.faultMessage,
-                   text);
-        throw Error(fmt::format("numerical fault at step {}, time {:.6g} s: {}; the last good state is time {} "
-                                "({}){}",
-                                ts.step, ts.time, r.faultMessage, timeName(lastGoodTs_.time), good.string(), written));
+        reportFault<D>({opt_.caseDir, &settings_, &meta_, &lastGood_, lastGoodTs_, &bad, ts, r}, log_);
     }
 
     void finishPendingWrite() {
-        if (pending_.valid()) pending_.get(); // rethrows a failed write
+        if (pending_.valid())
+            pending_.get(); // rethrows a failed write
     }
 
-    static double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+    static double seconds(Clock::time_point a) {
+        return std::chrono::duration<double>(Clock::now() - a).count();
+    }
     // "-case ." normalises to ".../name/", whose filename() is empty: take the last non-empty component.
     std::string caseName() const {
         fs::path p = fs::absolute(opt_.caseDir).lexically_normal();
@@ -351,32 +270,40 @@ template <int D> class TimeLoop {
 
     void banner(const ParticleSet<D>& ps, const TimeState& ts, const std::string& engine, EngineChoice choice,
                 const std::string& note) {
-        fmt::print(log_, "/*---------------------------------------------------------------------------*\\\n");
+        fmt::print(log_,
+                   "/*---------------------------------------------------------------------------*\\\n");
         fmt::print(log_, "  sphFoam {}  (commit {})   weakly compressible SPH, {}D\n", SPHFOAM_VERSION,
                    SPHFOAM_GIT_COMMIT, D);
-        fmt::print(log_, "\\*---------------------------------------------------------------------------*/\n");
+        fmt::print(log_,
+                   "\\*---------------------------------------------------------------------------*/\n");
         fmt::print(log_, "Case       : {}\n", fs::absolute(opt_.caseDir).lexically_normal().string());
-        fmt::print(log_, "Start      : {} (time {} s, step {})\n", start_.stateFile.string(), timeName(ts.time), ts.step);
-        if (!note.empty()) fmt::print(log_, "{}", note);
+        fmt::print(log_, "Start      : {} (time {} s, step {})\n", start_.stateFile.string(),
+                   timeName(ts.time), ts.step);
+        if (!note.empty())
+            fmt::print(log_, "{}", note);
         fmt::print(log_, "Engine     : {} (requested {})\n", engine, engineName(choice));
         fmt::print(log_, "Particles  : {} fluid, {} boundary, {} total\n", ps.countKind(ParticleKind::fluid),
                    ps.countKind(ParticleKind::boundary), ps.size());
         const auto& p = settings_.params;
-        fmt::print(log_, "Physics    : h = {:.6g} m, radius = {:.6g} m, c0 = {:.6g} m/s, B = {:.6g} Pa, "
-                         "alpha = {}, beta = {}, XSPH eps = {}, LJ D = {:.6g} r0 = {:.6g}\n\n",
-                   p.kernel.h, p.kernel.radius, p.eos.c0, p.eos.B, p.alpha, p.beta, p.xsphEps, p.lj.D, p.lj.r0);
+        fmt::print(log_,
+                   "Physics    : h = {:.6g} m, radius = {:.6g} m, c0 = {:.6g} m/s, B = {:.6g} Pa, "
+                   "alpha = {}, beta = {}, XSPH eps = {}, LJ D = {:.6g} r0 = {:.6g}\n\n",
+                   p.kernel.h, p.kernel.radius, p.eos.c0, p.eos.B, p.alpha, p.beta, p.xsphEps, p.lj.D,
+                   p.lj.r0);
     }
 
     std::string vtkName(const TimeState& ts) const { return fmt::format("{}_{}.vtk", caseName(), ts.step); }
 
     void writeVtkOnly(const ParticleSet<D>& ps, const TimeState& ts, VtkSeries& series) {
         std::string name = vtkName(ts);
-        writeVtk<D>(opt_.caseDir / "VTK" / name, ps, settings_.params.eos, dicts_.control.writeFormat, ts.time);
+        writeVtk<D>(opt_.caseDir / "VTK" / name, ps, settings_.params.eos, dicts_.control.writeFormat,
+                    ts.time);
         series.add(name, ts.time);
     }
 
-    void writeTime(const ParticleSet<D>& ps, const TimeState& ts, VtkSeries& series) {
-        writeState<D>(opt_.caseDir / timeName(ts.time) / kStateFileName, ps, ts, meta_);
+    void writeTime(const ParticleSet<D>& ps, const CarriedState<D>& carried, const TimeState& ts,
+                   VtkSeries& series) {
+        writeState<D>(opt_.caseDir / timeName(ts.time) / kStateFileName, ps, ts, meta_, &carried);
         writeVtkOnly(ps, ts, series);
     }
 
@@ -388,8 +315,8 @@ template <int D> class TimeLoop {
     EngineSettings<D> settings_;
     ParticleSet<D> lastGood_; // the state of the last successful write (also the latest time directory)
     TimeState lastGoodTs_;
-    std::size_t initialFluid_ = 0; // fluid particles of the seeded state
-    std::size_t removedTotal_ = 0; // fluid particles removed as out of domain, earlier runs included
+    std::size_t initialFluid_ = 0;    // fluid particles of the seeded state
+    std::size_t removedTotal_ = 0;    // fluid particles removed as out of domain, earlier runs included
     std::optional<VtkSeries> series_; // outlives pending_ (declared first, destroyed last)
     std::future<void> pending_;
 };
@@ -398,7 +325,8 @@ template <int D> class TimeLoop {
 
 void runSolver(const SolverOptions& opt, std::ostream& log) {
     StopSignalGuard guard(opt.handleSignals);
-    if (!fs::is_directory(opt.caseDir)) throw Error("case directory " + opt.caseDir.string() + " does not exist");
+    if (!fs::is_directory(opt.caseDir))
+        throw Error("case directory " + opt.caseDir.string() + " does not exist");
     ControlDict cd = readCaseDictionaries(opt.caseDir).control; // validates every dictionary before any work
     StartPoint start = findStart(opt.caseDir, cd.startFrom);
     StateHeader hdr = readStateHeader(start.stateFile);

@@ -30,7 +30,8 @@ void requestSolverStop(int signal = 0);
 // Throws sph::Error (InputError for bad input) on any failure; a numerical fault throws after the
 // diagnostic has been logged and written to postProcessing/fault/<time>/ (fault.txt and the faulty state),
 // leaving every earlier time directory untouched. Fluid particles outside the case domain are removed at each
-// write time; more than controlDict's maxOutOfDomainFraction of the initial fluid throws after the write.
+// write time and between writes, at the chunk boundaries where the engine counts any; more than controlDict's
+// maxOutOfDomainFraction of the initial fluid throws after writing the current time.
 void runSolver(const SolverOptions& opt, std::ostream& log);
 
 } // namespace sph

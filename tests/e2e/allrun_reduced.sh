@@ -138,7 +138,7 @@ probes_format() { # probes_format FILE NPROBES: prints what is wrong, nothing wh
     awk -v want="$2" -v ntimes="$ntimes" '
         /^# Probe [0-9]+ \(/ { if ($3 != nprobe) bad = bad " probe index " $3 ";"; ++nprobe; next }
         /^# +Time/ { header = NF - 2; if (nprobe != want) bad = bad sprintf(" %d probes, expected %d;", nprobe, want); next }
-        /^#/ { bad = bad " unexpected comment: " $0 ";"; next }
+        /^#/ { if (header != "") bad = bad " comment after the header: " $0 ";"; next } # notes above it are fine
         {
             if (header == "") bad = bad " data before the Time header;"
             if (NF != want + 1) bad = bad sprintf(" %d columns at time %s;", NF, $1)

@@ -1,5 +1,5 @@
 // Reliability checks too slow for the unit label (docs/RELIABILITY.md): exact restart at several points and
-// chunkings, what a leapfrog restart gives, and a dam break with its tank removed (the fluid leaves the domain).
+// chunkings for every integrator, and a dam break with its tank removed (the fluid leaves the domain).
 #include "../unit/test_reliability_support.hpp"
 
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@ namespace fs = std::filesystem;
 using namespace sph;
 using namespace sph::test;
 
-// Predictor-corrector, CPU: 24 steps straight == restart after step 5 or 13 (between write times and near one),
-// in chunks of 7; bit-identical in every array.
+// Predictor-corrector, CPU: 24 steps straight == restart after step 5 or 13 (between write times and near
+// one), in chunks of 7; bit-identical in every array.
 TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalPredictorCorrector) {
     const long n = 24;
     control({{"maxSteps", std::to_string(n)}});
@@ -22,7 +22,8 @@ TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalPredictorCorrector) 
     ASSERT_GT(listTimeDirectories(dir_).size(), 3u) << "the run should cross several write times";
     for (long first : {5L, 13L}) {
         for (const auto& t : listTimeDirectories(dir_))
-            if (t.time > 0) fs::remove_all(t.path);
+            if (t.time > 0)
+                fs::remove_all(t.path);
         control({{"maxSteps", std::to_string(first)}});
         run(1);
         ASSERT_EQ(latest().ts.step, first);
@@ -35,32 +36,43 @@ TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalPredictorCorrector) 
     }
 }
 
-// Leapfrog carries the rates of the last evaluation (at the predicted state) into the next step; the state file
-// does not hold them, so a restart re-evaluates them at the stored state: not bit-identical, but the
-// difference must stay at round-off-like size over a few steps (documented in docs/RELIABILITY.md).
-TEST_F(ReliabilityCase, LeapfrogRestartIsCloseButNotBitIdentical) {
-    std::string schemes = readText(dir_ / "system" / "sphSchemes");
-    const auto pos = schemes.find("integrator: predictorCorrector");
-    ASSERT_NE(pos, std::string::npos);
-    schemes.replace(pos, std::string("integrator: predictorCorrector").size(), "integrator: leapfrog");
-    writeText(dir_ / "system" / "sphSchemes", schemes);
-    const long n = 16, first = 8;
-    control({{"maxSteps", std::to_string(n)}, {"writeInterval", "0.05"}});
-    seed();
-    run();
-    State straight = latest();
-    for (const auto& t : listTimeDirectories(dir_))
-        if (t.time > 0) fs::remove_all(t.path);
-    control({{"maxSteps", std::to_string(first)}, {"writeInterval", "0.05"}});
-    run();
-    control({{"maxSteps", std::to_string(n - first)}, {"writeInterval", "0.05"}, {"startFrom", "latestTime"}});
-    run();
-    State restarted = latest();
-    EXPECT_EQ(straight.ts.step, restarted.ts.step);
-    const double rms = rmsPositionDifference(straight.ps, restarted.ps);
-    std::printf("leapfrog restart after %ld of %ld steps: rms position difference %.3g m (dx = 0.125 m)\n", first, n,
-                rms);
-    EXPECT_LT(rms, 1e-6);
+// Leapfrog (which carries the rates of its last evaluation into the next step, now stored in the state file)
+// and symplectic: 24 steps straight == restart after step 5 or 13, in chunks of 7; bit-identical in every
+// array, the carried rates included.
+TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalLeapfrogAndSymplectic) {
+    for (const std::string integrator : {"leapfrog", "symplectic"}) {
+        SCOPED_TRACE(integrator);
+        SetUp();
+        std::string schemes = readText(dir_ / "system" / "sphSchemes");
+        const auto pos = schemes.find("integrator: predictorCorrector");
+        ASSERT_NE(pos, std::string::npos);
+        schemes.replace(pos, std::string("integrator: predictorCorrector").size(),
+                        "integrator: " + integrator);
+        writeText(dir_ / "system" / "sphSchemes", schemes);
+        const long n = 24;
+        control({{"maxSteps", std::to_string(n)}});
+        seed();
+        run();
+        State straight = latest();
+        const std::string straightFile = readText(listTimeDirectories(dir_).back().path / kStateFileName);
+        ASSERT_EQ(straight.ts.step, n);
+        for (long first : {5L, 13L}) {
+            for (const auto& t : listTimeDirectories(dir_))
+                if (t.time > 0)
+                    fs::remove_all(t.path);
+            control({{"maxSteps", std::to_string(first)}});
+            run(1);
+            ASSERT_EQ(latest().ts.step, first);
+            control({{"maxSteps", std::to_string(n - first)}, {"startFrom", "latestTime"}});
+            run(7);
+            State restarted = latest();
+            SCOPED_TRACE("restart after step " + std::to_string(first));
+            expectIdentical(straight.ts, restarted.ts);
+            expectIdentical(straight.ps, restarted.ps);
+            // the whole file, carried rates included, byte for byte
+            EXPECT_TRUE(readText(listTimeDirectories(dir_).back().path / kStateFileName) == straightFile);
+        }
+    }
 }
 
 // The tank removed from seedDict (the obstacle stays), a smaller, coarser column (4 m x 4 m at dx = 0.25 m,
@@ -115,5 +127,6 @@ hydrostatic:
             EXPECT_LE(last.ps.x[k][i], last.meta.domainMax[k]);
         }
     // every earlier time directory is readable and holds at least as many particles as the last
-    for (const auto& t : times) EXPECT_GE(read(t.path / kStateFileName).ps.size(), last.ps.size());
+    for (const auto& t : times)
+        EXPECT_GE(read(t.path / kStateFileName).ps.size(), last.ps.size());
 }

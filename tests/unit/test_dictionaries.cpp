@@ -29,7 +29,7 @@ TEST(Dictionaries, ReadsDamBreakObstacle) {
     const ControlDict c = readControlDict(dir);
     EXPECT_EQ(c.engine, EngineChoice::automatic);
     EXPECT_EQ(c.startFrom, StartFrom::startTime);
-    EXPECT_DOUBLE_EQ(c.endTime, 4.0);
+    EXPECT_DOUBLE_EQ(c.endTime, 8.0);
     EXPECT_DOUBLE_EQ(c.deltaT, 1e-4);
     EXPECT_TRUE(c.adjustTimeStep);
     EXPECT_DOUBLE_EQ(c.maxCo, 0.2);
@@ -102,7 +102,7 @@ TEST(Dictionaries, NonDefaultValuesAndSpellings) {
 
 TEST(Dictionaries, ErrorNamesThePathAsGiven) {
     ScratchCase sc;
-    sc.replace(kControl, "endTime: 4.0", "endTime: abc");
+    sc.replace(kControl, "endTime: 8.0", "endTime: abc");
     const auto rel = std::filesystem::relative(sc.dir());
     ASSERT_FALSE(rel.is_absolute());
     const auto c = test::catchInputError([&] { readControlDict(rel); });
@@ -115,7 +115,7 @@ TEST(Dictionaries, ErrorNamesThePathAsGiven) {
 TEST(Dictionaries, UnknownKeySuggestsNearest) {
     ScratchCase sc;
     // A misspelt required key is reported as the misspelling, not as "missing endTime".
-    sc.replace(kControl, "endTime: 4.0", "endTmie: 4.0");
+    sc.replace(kControl, "endTime: 8.0", "endTmie: 8.0");
     EXPECT_INPUT_ERROR(readControlDict(sc.dir()), kControl, sc.lineOf(kControl, "endTmie"), "endTmie",
                        "unknown key, did you mean 'endTime'?");
 
@@ -144,7 +144,7 @@ TEST(Dictionaries, UnknownKeyWithoutCloseMatchListsValidKeys) {
 
 TEST(Dictionaries, MissingRequiredKey) {
     ScratchCase sc;
-    sc.replace(kControl, "endTime: 4.0", "# endTime removed");
+    sc.replace(kControl, "endTime: 8.0", "# endTime removed");
     EXPECT_INPUT_ERROR(readControlDict(sc.dir()), kControl, 0, "endTime", "missing required key");
 
     // maxDeltaT is close to deltaT by edit distance but valid: it must not be blamed for the missing deltaT.
@@ -158,7 +158,7 @@ TEST(Dictionaries, MissingRequiredKey) {
 
 TEST(Dictionaries, WrongType) {
     ScratchCase sc;
-    sc.replace(kControl, "endTime: 4.0", "endTime: abc");
+    sc.replace(kControl, "endTime: 8.0", "endTime: abc");
     EXPECT_INPUT_ERROR(readControlDict(sc.dir()), kControl, sc.lineOf(kControl, "endTime"), "endTime",
                        "expected a number, got 'abc'");
 

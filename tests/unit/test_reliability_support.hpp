@@ -1,6 +1,7 @@
 #pragma once
-// The fixture of the reliability tests (tests/unit/test_reliability.cpp, tests/long/test_reliability_long.cpp):
-// a temporary copy of damBreakObstacle's dictionaries, seeded in memory into 0/, run through runSolver.
+// The fixture of the reliability tests (tests/unit/test_reliability.cpp,
+// tests/long/test_reliability_long.cpp): a temporary copy of damBreakObstacle's dictionaries, seeded in
+// memory into 0/, run through runSolver.
 #include "core/Error.hpp"
 #include "io/StateFile.hpp"
 #include "io/TimeDirectories.hpp"
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -39,8 +41,9 @@ class ReliabilityCase : public ::testing::Test {
   protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("sphfoam_rel_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+        std::replace(name.begin(), name.end(), '/', '_'); // parameterized tests: "Prefix/Suite", "Test/0"
+        dir_ = fs::temp_directory_path() / ("sphfoam_rel_" + std::to_string(::getpid()) + "_" + name);
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         const fs::path src = test::sourceDir() / "cases" / "damBreakObstacle";
@@ -48,25 +51,29 @@ class ReliabilityCase : public ::testing::Test {
         fs::copy(src / "system", dir_ / "system", fs::copy_options::recursive);
     }
     void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir_);
+        if (!HasFailure())
+            fs::remove_all(dir_);
     }
 
     // Rewrites controlDict: the keys given replace the defaults below (engine cpu, short write interval).
     void control(const std::map<std::string, std::string>& keys) {
-        std::map<std::string, std::string> k = {{"engine", "cpu"},       {"startFrom", "startTime"},
-                                                {"endTime", "4.0"},      {"deltaT", "1.0e-4"},
+        std::map<std::string, std::string> k = {{"engine", "cpu"},         {"startFrom", "startTime"},
+                                                {"endTime", "4.0"},        {"deltaT", "1.0e-4"},
                                                 {"adjustTimeStep", "yes"}, {"maxCo", "0.2"},
-                                                {"maxDeltaT", "1.0e-3"}, {"writeInterval", "0.002"}};
-        for (const auto& [key, value] : keys) k[key] = value;
+                                                {"maxDeltaT", "1.0e-3"},   {"writeInterval", "0.002"}};
+        for (const auto& [key, value] : keys)
+            k[key] = value;
         std::string s;
         for (const auto& [key, value] : k)
-            if (!value.empty()) s += key + ": " + value + "\n";
+            if (!value.empty())
+                s += key + ": " + value + "\n";
         writeText(dir_ / "system" / "controlDict", s);
     }
 
     void seed(const std::function<void(ParticleSet<2>&, const CaseMeta&)>& modify = {}) {
         SeededCase<2> c = seedCaseInMemory<2>(dir_);
-        if (modify) modify(c.particles, c.meta);
+        if (modify)
+            modify(c.particles, c.meta);
         TimeState ts;
         ts.deltaT = c.dicts.control.deltaT;
         writeState<2>(dir_ / "0" / kStateFileName, c.particles, ts, c.meta);

@@ -1,5 +1,6 @@
 #include "engines/cpu/CpuEngine.hpp"
 #include "core/Error.hpp"
+#include "particles/DomainCheck.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cmath>
 #include <fmt/format.h>
@@ -19,6 +20,56 @@ template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const Tim
         else if (dynamic) dynBound_.push_back(std::uint32_t(i));
     }
     ratesValid_ = false;
+    importedDtPending_ = false;
+}
+
+template <int D> CarriedState<D> CpuEngine<D>::exportCarried() {
+    CarriedState<D> c;
+    if (!carriesStateBetweenSteps() || !ratesValid_) return c;
+    const std::size_t n = ps_.size();
+    c.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const R& r = rates_[i];
+        for (int a = 0; a < D; ++a) {
+            c.dvdt[a][i] = r.dvdt[a];
+            c.xsph[a][i] = r.xsph[a];
+        }
+        c.drhodt[i] = r.drhodt;
+        c.dedt[i] = r.dedt;
+    }
+    c.stableDeltaT = importedDtPending_ ? importedDtMin_ : minParticleDt(rates_);
+    return c;
+}
+
+template <int D> void CpuEngine<D>::importCarried(const CarriedState<D>& c) {
+    if (!carriesStateBetweenSteps() || c.empty()) return;
+    const std::size_t n = ps_.size();
+    if (c.size() != n)
+        throw Error(fmt::format("carried integrator state for {} particles given to an engine holding {}", c.size(), n));
+    rates_.assign(n, R::zero());
+    for (std::size_t i = 0; i < n; ++i) {
+        R& r = rates_[i];
+        for (int a = 0; a < D; ++a) {
+            r.dvdt[a] = c.dvdt[a][i];
+            r.xsph[a] = c.xsph[a][i];
+        }
+        r.drhodt = c.drhodt[i];
+        r.dedt = c.dedt[i];
+    }
+    ratesValid_ = true;
+    importedDtPending_ = true;
+    importedDtMin_ = c.stableDeltaT;
+}
+
+template <int D> std::size_t CpuEngine<D>::fluidOutsideDomain() {
+    if (!hasDomain<D>(s_.meta)) return 0;
+    std::size_t count = 0;
+    for (std::uint32_t i : fluid_) {
+        double x[D];
+        for (int a = 0; a < D; ++a) x[a] = ps_.x[a][i];
+        count += outsideDomain<D>(s_.meta.domainMin.data(), s_.meta.domainMax.data(), x);
+    }
+    return count;
 }
 
 template <int D> void CpuEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts) {
@@ -50,6 +101,7 @@ template <int D> void CpuEngine<D>::buildNeighbours() {
     std::array<const double*, D> x;
     for (int a = 0; a < D; ++a) x[a] = ps_.x[a].data();
     double radius = interactionRadius(s_.params);
+    nl_.setOrderKey(halo_ ? ps_.id.data() : nullptr); // -parallel: neighbours in id order, as in the serial run
     if (s_.neighbourSearch == NeighbourSearch::allPairs)
         nl_.buildAllPairs(x, ps_.size(), radius);
     else
@@ -57,6 +109,7 @@ template <int D> void CpuEngine<D>::buildNeighbours() {
 }
 
 template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
+    if (halo_) halo_->refresh(ps_); // current copies of the other ranks' particles within reach
     buildNeighbours();
     const std::size_t n = ps_.size();
     const auto& prm = s_.params;
@@ -100,8 +153,7 @@ template <int D> template <class Step> void CpuEngine<D>::advanceBoundaryDensity
     }
 }
 
-template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) const {
-    if (!s_.adjustTimeStep) return s_.deltaT;
+template <int D> double CpuEngine<D>::minParticleDt(const std::vector<R>& r) const {
     double dt = 1e30;
     // Serial min over fluid particles: order-independent, so deterministic.
     for (std::uint32_t i : fluid_) {
@@ -109,7 +161,16 @@ template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) cons
         double d = particleStableDt(s_.params, c, r[i].dvdt, r[i].maxMu);
         if (!(d >= dt)) dt = d; // also catches NaN
     }
-    return std::min(s_.maxCo * dt, s_.maxDeltaT);
+    return dt;
+}
+
+template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) {
+    // Imported rates have no maxMu: their stable step came with them (the one the exporting run would use).
+    const double dt = importedDtPending_ ? importedDtMin_ : minParticleDt(r);
+    importedDtPending_ = false;
+    if (!s_.adjustTimeStep) return s_.deltaT;
+    const double step = std::min(s_.maxCo * dt, s_.maxDeltaT);
+    return halo_ ? halo_->globalMinDeltaT(step) : step;
 }
 
 // Also the symplectic scheme: the same two evaluations and start-of-step copy, other update functions.
@@ -202,7 +263,13 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
         ts_.step += 1;
         ts_.deltaT = dt;
         ++res.steps;
-        if (!checkState(res)) return res;
+        bool ok = checkState(res);
+        if (halo_ && halo_->anyFault(!ok) && ok) { // every rank stops at the same step
+            res.fault = true;
+            res.faultMessage = kFaultOnAnotherRank;
+            ok = false;
+        }
+        if (!ok) return res;
     }
     return res;
 }

@@ -16,6 +16,11 @@ template <int D> class CpuEngine final : public Engine<D> {
     AdvanceResult advance(double tTarget, long maxSteps) override;
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override;
+    bool carriesStateBetweenSteps() const override { return s_.integrator == IntegratorType::leapfrog; }
+    CarriedState<D> exportCarried() override;
+    void importCarried(const CarriedState<D>& c) override;
+    std::size_t fluidOutsideDomain() override;
+    void setHaloExchange(HaloExchange<D>* h) override { halo_ = h; }
 
     // Exposed for tests: the neighbour list of the current positions.
     const NeighbourList<D>& neighbours() { buildNeighbours(); return nl_; }
@@ -25,7 +30,8 @@ template <int D> class CpuEngine final : public Engine<D> {
     using R = ParticleRates<D, double>;
     void buildNeighbours();
     void evaluateRates(std::vector<R>& out);
-    double stableDeltaT(const std::vector<R>& r) const;
+    double minParticleDt(const std::vector<R>& r) const;
+    double stableDeltaT(const std::vector<R>& r);
     bool checkState(AdvanceResult& res) const;
     void stepPredictorCorrector(double dt);
     void stepLeapfrog(double dt);
@@ -44,8 +50,12 @@ template <int D> class CpuEngine final : public Engine<D> {
     ParticleSet<D> saved_;
     std::vector<R> rates_, ratesNew_;
     bool ratesValid_ = false;
+    // importCarried: the stable step of the imported rates (they lack maxMu), used by the next step only
+    bool importedDtPending_ = false;
+    double importedDtMin_ = 0;
     std::vector<FluidState<D, double>> fluidState_;
     NeighbourList<D> nl_;
+    HaloExchange<D>* halo_ = nullptr; // -parallel: ps_ holds the setState particles, then halo copies
 };
 
 } // namespace sph

@@ -74,6 +74,7 @@ template <int D> void CudaEngine<D>::release() {
     pinA_ = pinB_ = nullptr;
     pinE_ = nullptr;
     pinSlot_ = nullptr;
+    outsideCount_ = nullptr;
     deviceBytes_ = 0;
 }
 
@@ -118,6 +119,7 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     v_.cellStartNew = (std::uint32_t*)alloc(C * 4);
     scanTemp_ = alloc(std::max<std::size_t>(scanTempBytes_, 16));
     v_.ctrl = (Control*)alloc(sizeof(Control));
+    outsideCount_ = (unsigned*)alloc(sizeof(unsigned));
     SPH_CUDA(cudaMemset(v_.cellCount, 0, C * 4));
     SPH_CUDA(cudaMallocHost(&pinA_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinB_, N * 16));

@@ -19,6 +19,11 @@ template <int D> class CudaEngine final : public Engine<D> {
     AdvanceResult advance(double tTarget, long maxSteps) override;
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override { return n_ ? double(deviceBytes_) / double(n_) : 0.0; }
+    // Carried state and the out-of-domain count: CudaEngineCarried.cu.
+    bool carriesStateBetweenSteps() const override { return s_.integrator == IntegratorType::leapfrog; }
+    CarriedState<D> exportCarried() override;
+    void importCarried(const CarriedState<D>& c) override;
+    std::size_t fluidOutsideDomain() override;
 
     // Test hook: the neighbours within radius of every particle (as setState indices), found by the device's
     // cell traversal after a sort.
@@ -52,6 +57,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     float* pinE_ = nullptr;
     std::uint32_t* pinSlot_ = nullptr;
     double lastDt_ = 0;
+    unsigned* outsideCount_ = nullptr; // device: fluidOutsideDomain's counter
 };
 
 } // namespace sph::cuda

@@ -1,0 +1,123 @@
+#include "parallel/DomainExchange.hpp"
+#include <cmath>
+#include <limits>
+
+namespace sph {
+
+template <int D>
+DomainExchange<D>::DomainExchange(const Communicator& comm, SlabBounds bounds, double haloWidth)
+    : comm_(comm), bounds_(std::move(bounds)), haloWidth_(haloWidth) {}
+
+template <int D> void DomainExchange<D>::refresh(ParticleSet<D>& ps) {
+    ps.resize(owned_);
+    const int me = comm_.rank(), ranks = comm_.size();
+    const auto& c = ps.x[bounds_.axis];
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < owned_; ++i) {
+        lo = std::min(lo, c[i]);
+        hi = std::max(hi, c[i]);
+    }
+    const std::vector<double> los = comm_.allgather(lo), his = comm_.allgather(hi);
+    // A hair wider than the radius, so a pair at one rounding inside it is never left out; a particle too
+    // many costs a copy, never a change in the result (the engine tests the distance itself).
+    const double w = haloWidth_ * (1 + 1e-9) + 1e-300;
+    std::vector<std::vector<ParticleRecord<D>>> sendTo(ranks);
+    for (std::size_t i = 0; i < owned_; ++i)
+        for (int s = 0; s < ranks; ++s)
+            if (s != me && c[i] >= los[s] - w && c[i] <= his[s] + w)
+                sendTo[s].push_back(packParticle(ps, i));
+    const auto in = comm_.exchange(sendTo);
+    appendParticles(ps, in);
+    halo_ = in.size();
+}
+
+template <int D> double DomainExchange<D>::globalMinDeltaT(double dt) {
+    // MPI's min of a NaN is undefined: carry "some rank has NaN" as a second, negated flag.
+    const bool nan = std::isnan(dt);
+    double v[2] = {nan ? std::numeric_limits<double>::infinity() : dt, nan ? -1.0 : 0.0};
+    comm_.minInPlace(v, 2);
+    return v[1] < 0 ? std::numeric_limits<double>::quiet_NaN() : v[0];
+}
+
+template <int D> bool DomainExchange<D>::anyFault(bool localFault) {
+    return comm_.max(localFault ? 1.0 : 0.0) > 0;
+}
+
+template <int D> std::size_t DomainExchange<D>::migrate(ParticleSet<D>& ps, CarriedState<D>* carried) {
+    const int me = comm_.rank(), ranks = comm_.size();
+    const bool withCarried = comm_.max(carried && !carried->empty() ? 1.0 : 0.0) > 0;
+    if (withCarried && (!carried || carried->size() != ps.size()))
+        throw Error("migration: the carried rates do not match the particles on rank " + std::to_string(me));
+    std::vector<std::vector<ParticleRecord<D>>> sendTo(ranks);
+    std::vector<std::vector<CarriedRecord<D>>> carriedTo(ranks);
+    std::size_t kept = 0, sent = 0;
+    const auto& c = ps.x[bounds_.axis];
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const int to = bounds_.owner(c[i], ps.id[i]);
+        if (to != me) {
+            sendTo[to].push_back(packParticle(ps, i));
+            if (withCarried)
+                carriedTo[to].push_back(packCarried(*carried, i));
+            ++sent;
+            continue;
+        }
+        if (kept != i) {
+            storeParticle(ps, kept, packParticle(ps, i));
+            if (withCarried)
+                carried->moveEntry(i, kept);
+        }
+        ++kept;
+    }
+    ps.resize(kept);
+    appendParticles(ps, comm_.exchange(sendTo));
+    if (withCarried) {
+        carried->resize(kept);
+        const auto in = comm_.exchange(carriedTo);
+        carried->resize(kept + in.size());
+        for (std::size_t j = 0; j < in.size(); ++j)
+            storeCarried(*carried, kept + j, in[j]);
+        carried->stableDeltaT =
+            comm_.min(carried->stableDeltaT); // each rank's was the min over its own fluid
+    }
+    const auto order = idOrder(ps);
+    permuteParticles(ps, order);
+    if (withCarried)
+        permuteCarried(*carried, order);
+    owned_ = ps.size();
+    return sent;
+}
+
+template <int D>
+ParticleSet<D> DomainExchange<D>::gather(const ParticleSet<D>& ps, const CarriedState<D>* carried,
+                                         CarriedState<D>* carriedOut) const {
+    std::vector<ParticleRecord<D>> mine(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        mine[i] = packParticle(ps, i);
+    ParticleSet<D> all;
+    appendParticles(all, comm_.gatherToRoot(mine));
+    const auto order = idOrder(all);
+    permuteParticles(all, order);
+    if (carriedOut) {
+        carriedOut->clear();
+        const bool withCarried = comm_.max(carried && !carried->empty() ? 1.0 : 0.0) > 0;
+        if (withCarried) {
+            std::vector<CarriedRecord<D>> rec(ps.size());
+            if (!carried || carried->size() != ps.size())
+                throw Error("gather: the carried rates do not match the particles");
+            for (std::size_t i = 0; i < ps.size(); ++i)
+                rec[i] = packCarried(*carried, i);
+            const auto in = comm_.gatherToRoot(rec);
+            carriedOut->resize(in.size());
+            for (std::size_t j = 0; j < in.size(); ++j)
+                storeCarried(*carriedOut, j, in[j]);
+            carriedOut->stableDeltaT = comm_.min(carried->stableDeltaT);
+            permuteCarried(*carriedOut, order);
+        }
+    }
+    return all;
+}
+
+template class DomainExchange<2>;
+template class DomainExchange<3>;
+
+} // namespace sph

@@ -1,0 +1,392 @@
+#include "parallel/ParallelSolver.hpp"
+#include "io/StateFile.hpp"
+#include "io/TimeDirectories.hpp"
+#include "io/VtkWriter.hpp"
+#include "parallel/Communicator.hpp"
+#include "parallel/DomainExchange.hpp"
+#include "parallel/ParallelSupport.hpp"
+#include "particles/DomainCheck.hpp"
+#include "physics/NeighbourContribution.hpp"
+#include "run/CaseSetup.hpp"
+#include "run/FaultReport.hpp"
+#include "run/OutOfDomain.hpp"
+#include "run/StopSignal.hpp"
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <fmt/ranges.h>
+#include <iostream>
+#include <limits>
+#include <optional>
+
+namespace sph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a) {
+    return std::chrono::duration<double>(Clock::now() - a).count();
+}
+
+template <int D> class ParallelTimeLoop {
+  public:
+    ParallelTimeLoop(const Communicator& comm, const SolverOptions& opt, std::ostream& log,
+                     ParallelStart start)
+        : comm_(comm), opt_(opt), log_(log), start_(std::move(start)) {}
+
+    void run() {
+        const auto t0 = Clock::now();
+        ParticleSet<D> ps;
+        CarriedState<D> carried;
+        TimeState ts;
+        std::string note;
+        collectively(comm_, [&] { setup(ps, carried, ts, note); });
+        exchange_.emplace(comm_, initialBounds(comm_, decomp_, meta_, ps),
+                          interactionRadius(settings_.params));
+        exchange_->migrate(ps, &carried); // rank 0 read the whole state: every particle goes to its owner
+        engine_->setHaloExchange(&*exchange_);
+        engine_->setState(ps, ts);
+        engine_->importCarried(carried);
+        banner(ps, ts, note);
+        const double setupSeconds = seconds(t0);
+        fmt::print(log_, "Setup (dictionaries, state, decomposition, engines) = {:.3f} s\n\n", setupSeconds);
+
+        series_.emplace(opt_.caseDir / "VTK" / (caseNameOf(opt_.caseDir) + ".vtk.series"));
+        lastGood_ = exchange_->gather(ps);
+        lastGoodTs_ = ts;
+        if (ts.step == 0)
+            collectively(comm_, [&] {
+                if (comm_.rank() == 0)
+                    writeVtkOnly(lastGood_, ts);
+            });
+        countInitialFluid(ps);
+
+        const auto& cd = dicts_.control;
+        long stepsLeft = cd.maxSteps ? *cd.maxSteps : std::numeric_limits<long>::max();
+        const auto loopStart = Clock::now();
+        long stepsDone = 0;
+        const double simStart = ts.time;
+        while (ts.time < cd.endTime - 1e-12 && stepsLeft > 0) {
+            const double next =
+                std::min(cd.endTime, (std::floor(ts.time / cd.writeInterval + 1e-9) + 1) * cd.writeInterval);
+            // Chunks of migrationInterval steps, between which particles migrate (the result does not depend
+            // on the chunks: the engine's target stays the write time) and a stop request is seen.
+            const auto w0 = Clock::now();
+            AdvanceResult r;
+            long intervalSteps = 0;
+            bool interrupted = false, tooMany = false;
+            for (;;) {
+                const long chunk = std::min(stepsLeft, decomp_.migrationInterval);
+                r = engine_->advance(next, chunk);
+                stepsLeft -= r.steps;
+                intervalSteps += r.steps;
+                sinceRebalance_ += r.steps;
+                if (r.fault || r.steps < chunk || stepsLeft <= 0)
+                    break; // fault, landed on next, or budget spent
+                if (comm_.sum((long long)engine_->fluidOutsideDomain()) > 0) {
+                    pull(ps, carried, ts);
+                    tooMany = removeOutside(ps, carried, ts);
+                    if (tooMany) {
+                        interrupted = true;
+                        break;
+                    }
+                }
+                if (comm_.max(double(gStopSignal.load(std::memory_order_relaxed))) > 0) {
+                    interrupted = true;
+                    break;
+                }
+                redistribute(ps, carried, ts);
+            }
+            const double advanceSeconds = seconds(w0);
+            stepsDone += intervalSteps;
+            pull(ps, carried, ts);
+            if (r.fault)
+                handleFault(ps, ts, r); // throws
+            tooMany = removeOutside(ps, carried, ts) || tooMany;
+            const int sig = int(comm_.max(double(gStopSignal.load(std::memory_order_relaxed))));
+            CarriedState<D> carriedAll;
+            ParticleSet<D> all = exchange_->gather(ps, &carried, &carriedAll);
+            collectively(comm_, [&] {
+                if (comm_.rank() == 0)
+                    writeTime(all, carriedAll, ts);
+            });
+            lastGood_ = std::move(all);
+            lastGoodTs_ = ts;
+            logWrite(ps, ts, intervalSteps, advanceSeconds, simStart, loopStart, t0);
+            if (tooMany) {
+                fmt::print(log_,
+                           "--> {} of {} initial fluid particles have left the domain (limit "
+                           "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
+                           removedTotal_, initialFluid_, cd.maxOutOfDomainFraction, timeName(ts.time));
+                throw CollectiveError(fmt::format(
+                    "{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
+                    "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
+                    removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
+                    cd.maxOutOfDomainFraction, timeName(ts.time)));
+            }
+            if (sig != 0) {
+                fmt::print(log_,
+                           "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
+                           "latestTime.\n\n",
+                           signalName(sig), timeName(ts.time), ts.step,
+                           interrupted ? " before the next write time" : "");
+                break;
+            }
+            redistribute(ps, carried, ts);
+        }
+        const double loopSeconds = seconds(loopStart);
+        fmt::print(log_, "Steps = {}  particle-steps/s = {:.4g}  (setup {:.3f} s excluded)\n", stepsDone,
+                   loopSeconds > 0 ? double(stepsDone) * double(totalParticles_) / loopSeconds : 0.0,
+                   setupSeconds);
+        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\nEnd\n", seconds(t0),
+                   std::round(seconds(t0)));
+    }
+
+  private:
+    // Every rank reads the dictionaries and the state's header; rank 0 alone reads the particles.
+    void setup(ParticleSet<D>& ps, CarriedState<D>& carried, TimeState& ts, std::string& note) {
+        dicts_ = readCaseDictionaries(opt_.caseDir);
+        decomp_ = readDecomposeParDict(opt_.caseDir, D, comm_.size());
+        const StateHeader h = readStateHeader(start_.stateFile);
+        ts = h.time;
+        meta_ = h.meta;
+        if (comm_.rank() == 0)
+            readState<D>(start_.stateFile, ps, ts, meta_, &carried);
+        settings_ = makeEngineSettings<D>(dicts_, meta_);
+        if (ts.deltaT <= 0)
+            ts.deltaT = dicts_.control.deltaT;
+        const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
+        if (choice == EngineChoice::cuda)
+            throw Error("sphFoam -parallel runs the CPU engine on every rank; the CUDA engine does not run "
+                        "decomposed yet (use engine cpu or auto, or run without -parallel)");
+        if (choice == EngineChoice::automatic)
+            note = "engine auto: -parallel runs the CPU engine on every rank (no CUDA engine per rank yet)\n";
+        engine_ = makeEngine<D>(EngineChoice::cpu, settings_, note);
+    }
+
+    // The engine's owned particles (and carried rates) back into ps, without the halo behind them.
+    void pull(ParticleSet<D>& ps, CarriedState<D>& carried, TimeState& ts) {
+        engine_->getState(ps, ts);
+        ps.resize(exchange_->owned());
+        carried = engine_->exportCarried();
+        if (!carried.empty())
+            carried.resize(exchange_->owned());
+    }
+
+    // Migration across the slab bounds, after moving them when method balanced is due.
+    void redistribute(ParticleSet<D>& ps, CarriedState<D>& carried, TimeState& ts) {
+        pull(ps, carried, ts);
+        if (decomp_.method == DecompositionMethod::balanced && sinceRebalance_ >= decomp_.rebalanceInterval) {
+            exchange_->setBounds(balancedBounds(comm_, decomp_.axis, ps));
+            sinceRebalance_ = 0;
+            ++rebalances_;
+        }
+        migrated_ += comm_.sum((long long)exchange_->migrate(ps, &carried));
+        engine_->setState(ps, ts);
+        engine_->importCarried(carried);
+    }
+
+    // Removes the fluid outside the domain on every rank (and restarts the engines on what is left); rank 0
+    // logs as the serial run does, from the gathered state. Returns whether more than maxOutOfDomainFraction
+    // of the initial fluid has now left.
+    bool removeOutside(ParticleSet<D>& ps, CarriedState<D>& carried, const TimeState& ts) {
+        std::size_t outside = 0;
+        if (hasDomain<D>(meta_))
+            for (std::size_t i = 0; i < ps.size(); ++i) {
+                double x[D];
+                for (int k = 0; k < D; ++k)
+                    x[k] = ps.x[k][i];
+                outside += ps.kind[i] == ParticleKind::fluid &&
+                           outsideDomain<D>(meta_.domainMin.data(), meta_.domainMax.data(), x);
+            }
+        if (comm_.sum((long long)outside) == 0)
+            return tooManyRemoved();
+        ParticleSet<D> all = exchange_->gather(ps);
+        if (comm_.rank() == 0) {
+            CarriedState<D> none;
+            std::size_t total = removedTotal_; // the log's running count; removedTotal_ is summed below
+            removeFluidOutsideDomain<D>(all, none, meta_, ts.time, total, log_);
+        }
+        std::size_t mine = 0;
+        NullBuffer nb;
+        std::ostream quiet(&nb);
+        const std::size_t removed = removeFluidOutsideDomain<D>(ps, carried, meta_, ts.time, mine, quiet);
+        removedTotal_ += std::size_t(comm_.sum((long long)removed));
+        exchange_->setOwned(ps.size());
+        engine_->setState(ps, ts);
+        engine_->importCarried(carried);
+        return tooManyRemoved();
+    }
+
+    bool tooManyRemoved() const {
+        return double(removedTotal_) > dicts_.control.maxOutOfDomainFraction * double(initialFluid_);
+    }
+
+    // As the serial solver: the fluid of 0/ is the reference; particles missing from the start state were
+    // removed by earlier runs.
+    void countInitialFluid(const ParticleSet<D>& ps) {
+        totalParticles_ = std::size_t(comm_.sum((long long)ps.size()));
+        const std::size_t fluid = std::size_t(comm_.sum((long long)ps.countKind(ParticleKind::fluid)));
+        const std::size_t before = removedBeforeThisRun(opt_.caseDir, totalParticles_);
+        initialFluid_ = fluid + before;
+        removedTotal_ = before;
+    }
+
+    [[noreturn]] void handleFault(const ParticleSet<D>& ps, const TimeState& ts, AdvanceResult r) {
+        // Only the ranks that found the fault know what it is (the others read "on another rank"): the
+        // report names the lowest such rank's.
+        const bool found = r.faultMessage != kFaultOnAnotherRank;
+        const double source = comm_.min(found ? double(comm_.rank()) : 1e300);
+        if (source < 1e300)
+            comm_.broadcast(r.faultMessage, int(source));
+        const ParticleSet<D> bad = exchange_->gather(ps);
+        std::string message;
+        if (comm_.rank() == 0) {
+            try {
+                reportFault<D>({opt_.caseDir, &settings_, &meta_, &lastGood_, lastGoodTs_, &bad, ts, r},
+                               log_);
+            } catch (const std::exception& e) {
+                message = e.what();
+            }
+        }
+        comm_.broadcast(message, 0);
+        throw CollectiveError(message);
+    }
+
+    void writeVtkOnly(const ParticleSet<D>& all, const TimeState& ts) {
+        const std::string name = fmt::format("{}_{}.vtk", caseNameOf(opt_.caseDir), ts.step);
+        writeVtk<D>(opt_.caseDir / "VTK" / name, all, settings_.params.eos, dicts_.control.writeFormat,
+                    ts.time);
+        series_->add(name, ts.time);
+    }
+
+    void writeTime(const ParticleSet<D>& all, const CarriedState<D>& carried, const TimeState& ts) {
+        writeState<D>(opt_.caseDir / timeName(ts.time) / kStateFileName, all, ts, meta_, &carried);
+        writeVtkOnly(all, ts);
+    }
+
+    void banner(const ParticleSet<D>& ps, const TimeState& ts, const std::string& note) {
+        const long long fluid = comm_.sum((long long)ps.countKind(ParticleKind::fluid));
+        const long long total = comm_.sum((long long)ps.size());
+        fmt::print(log_,
+                   "/*---------------------------------------------------------------------------*\\\n");
+        fmt::print(log_, "  sphFoam {}  (commit {})   weakly compressible SPH, {}D, parallel\n",
+                   SPHFOAM_VERSION, SPHFOAM_GIT_COMMIT, D);
+        fmt::print(log_,
+                   "\\*---------------------------------------------------------------------------*/\n");
+        fmt::print(log_, "Case       : {}\n", fs::absolute(opt_.caseDir).lexically_normal().string());
+        fmt::print(log_, "Start      : {} (time {} s, step {})\n", start_.stateFile.string(),
+                   timeName(ts.time), ts.step);
+        if (!note.empty())
+            fmt::print(log_, "{}", note);
+        fmt::print(log_, "Engine     : {} on each of {} MPI ranks\n", engine_->name(), comm_.size());
+        fmt::print(log_, "Particles  : {} fluid, {} boundary, {} total\n", fluid, total - fluid, total);
+        fmt::print(log_, "Decompose  : {} slabs along {}, method {}, migration every {} steps{}\n",
+                   comm_.size(), axisName(decomp_.axis),
+                   decomp_.method == DecompositionMethod::simple ? "simple" : "balanced",
+                   decomp_.migrationInterval,
+                   decomp_.method == DecompositionMethod::balanced
+                       ? fmt::format(", bounds moved every {} steps", decomp_.rebalanceInterval)
+                       : std::string());
+        logSubdomains(ps);
+        const auto& p = settings_.params;
+        fmt::print(log_,
+                   "Physics    : h = {:.6g} m, radius = {:.6g} m, c0 = {:.6g} m/s, B = {:.6g} Pa, "
+                   "alpha = {}, beta = {}, XSPH eps = {}, LJ D = {:.6g} r0 = {:.6g}\n\n",
+                   p.kernel.h, p.kernel.radius, p.eos.c0, p.eos.B, p.alpha, p.beta, p.xsphEps, p.lj.D,
+                   p.lj.r0);
+    }
+
+    void logSubdomains(const ParticleSet<D>& ps) {
+        const auto fluid = comm_.allgather((long long)ps.countKind(ParticleKind::fluid));
+        const auto owned = comm_.allgather((long long)ps.size());
+        const auto halo = comm_.allgather((long long)exchange_->haloSize());
+        fmt::print(log_,
+                   "Subdomains : fluid per rank [{}] (imbalance {:.1f} %), particles [{}], halo [{}], "
+                   "bounds {} = [{:.6g}]\n",
+                   fmt::join(fluid, ", "), 100 * countImbalance(fluid), fmt::join(owned, ", "),
+                   fmt::join(halo, ", "), axisName(decomp_.axis), fmt::join(exchange_->bounds().cuts, ", "));
+    }
+
+    void logWrite(const ParticleSet<D>& ps, const TimeState& ts, long intervalSteps, double advanceSeconds,
+                  double simStart, Clock::time_point loopStart, Clock::time_point t0) {
+        const auto& cd = dicts_.control;
+        totalParticles_ = std::size_t(comm_.sum((long long)ps.size()));
+        const double wall = seconds(loopStart);
+        const double rate =
+            advanceSeconds > 0 ? double(intervalSteps) * double(totalParticles_) / advanceSeconds : 0;
+        const double frac = (ts.time - simStart) / std::max(1e-300, cd.endTime - simStart);
+        const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
+        const Diagnostics dg = globalDiagnostics(comm_, ps, settings_.params.g);
+        fmt::print(log_, "Time = {}\n", timeName(ts.time));
+        fmt::print(log_,
+                   "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
+                   ts.deltaT, intervalSteps, ts.step, rate, eta);
+        fmt::print(log_, "mass = {:.10g}  E = {:.8g} J  rho = [{:.6g}, {:.6g}]  |v|max = {:.4g} m/s\n",
+                   dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
+        logSubdomains(ps);
+        fmt::print(log_, "Migrated   : {} particles in all, bounds moved {} times\n", migrated_, rebalances_);
+        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
+                   std::round(seconds(t0)));
+        log_.flush();
+    }
+
+    const Communicator& comm_;
+    const SolverOptions& opt_;
+    std::ostream& log_;
+    ParallelStart start_;
+    CaseDictionaries dicts_;
+    DecomposeParDict decomp_;
+    CaseMeta meta_;
+    EngineSettings<D> settings_;
+    std::unique_ptr<Engine<D>> engine_;
+    std::optional<DomainExchange<D>> exchange_;
+    std::optional<VtkSeries> series_;
+    ParticleSet<D> lastGood_; // rank 0: the state of the latest time directory
+    TimeState lastGoodTs_;
+    std::size_t initialFluid_ = 0, removedTotal_ = 0, totalParticles_ = 0;
+    long sinceRebalance_ = 0;
+    long long migrated_ = 0, rebalances_ = 0;
+};
+
+} // namespace
+
+void runParallelSolver(const SolverOptions& opt, std::ostream& log) {
+    MpiSession session;
+    const Communicator comm;
+    NullBuffer nb;
+    std::ostream quiet(&nb);
+    std::ostream& out = comm.rank() == 0 ? log : quiet;
+    std::string failure;
+    try {
+        StopSignalGuard guard(opt.handleSignals);
+        ParallelStart start;
+        int dimension = 0;
+        collectively(comm, [&] {
+            if (!fs::is_directory(opt.caseDir))
+                throw Error("case directory " + opt.caseDir.string() + " does not exist");
+            const ControlDict cd =
+                readCaseDictionaries(opt.caseDir).control; // every dictionary, before any work
+            start = findParallelStart(opt.caseDir, cd.startFrom);
+            dimension = readStateHeader(start.stateFile).dimension;
+        });
+        if (dimension == 2)
+            ParallelTimeLoop<2>(comm, opt, out, start).run();
+        else
+            ParallelTimeLoop<3>(comm, opt, out, start).run();
+    } catch (const CollectiveError& e) {
+        failure = e.what(); // every rank has it: thrown from rank 0 once MPI is finalised
+    } catch (const std::exception& e) {
+        std::cerr << "\n--> sphFoam FATAL ERROR (sphFoam -parallel, rank " << comm.rank() << ")\n    "
+                  << e.what() << "\n"
+                  << std::endl;
+        abortAllRanks(1);
+    }
+    if (!failure.empty() && comm.rank() == 0)
+        throw Error(failure);
+}
+
+} // namespace sph

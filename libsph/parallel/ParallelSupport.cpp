@@ -1,0 +1,106 @@
+#include "parallel/ParallelSupport.hpp"
+#include "io/StateFile.hpp"
+#include "io/TimeDirectories.hpp"
+#include <cmath>
+#include <limits>
+
+namespace sph {
+
+namespace fs = std::filesystem;
+
+ParallelStart findParallelStart(const fs::path& caseDir, StartFrom from) {
+    const auto times = listTimeDirectories(caseDir);
+    const std::string control = (caseDir / "system" / "controlDict").string();
+    if (times.empty())
+        throw InputError(control, 0, "startFrom",
+                         "no time directory with a state file in " + caseDir.string() +
+                             " (run sphSeed first)");
+    if (from == StartFrom::startTime) {
+        if (std::abs(times.front().time) > 1e-12)
+            throw InputError(control, 0, "startFrom",
+                             "startTime: there is no 0/ directory (run sphSeed first)");
+        return {times.front().path / kStateFileName, times.front().time};
+    }
+    return {times.back().path / kStateFileName, times.back().time};
+}
+
+std::size_t removedBeforeThisRun(const fs::path& caseDir, std::size_t count) {
+    std::error_code ec;
+    const fs::path zero = caseDir / "0" / kStateFileName;
+    if (!fs::is_regular_file(zero, ec))
+        return 0;
+    try {
+        const StateHeader h = readStateHeader(zero);
+        return h.count > count ? std::size_t(h.count - count) : 0;
+    } catch (const std::exception&) {
+        return 0; // an unreadable 0/ does not stop a restart from a later time; count from the start state
+    }
+}
+
+std::string caseNameOf(const fs::path& caseDir) {
+    fs::path p = fs::absolute(caseDir).lexically_normal();
+    return (p.filename().empty() ? p.parent_path().filename() : p.filename()).string();
+}
+
+template <int D>
+Diagnostics globalDiagnostics(const Communicator& comm, const ParticleSet<D>& owned,
+                              const Vec<D, double>& g) {
+    Diagnostics d = computeDiagnostics(owned, g);
+    double sums[7] = {d.fluidMass,     d.momentum[0],    d.momentum[1],    d.momentum[2],
+                      d.kineticEnergy, d.internalEnergy, d.potentialEnergy};
+    comm.sumInPlace(sums, 7);
+    double maxima[3] = {-d.minRho, d.maxRho, d.maxSpeed}; // min rho as the max of its negative: one reduction
+    comm.maxInPlace(maxima, 3);
+    d.fluidMass = sums[0];
+    for (int k = 0; k < 3; ++k)
+        d.momentum[k] = sums[1 + k];
+    d.kineticEnergy = sums[4];
+    d.internalEnergy = sums[5];
+    d.potentialEnergy = sums[6];
+    d.minRho = -maxima[0];
+    d.maxRho = maxima[1];
+    d.maxSpeed = maxima[2];
+    return d;
+}
+
+template <int D> SlabBounds balancedBounds(const Communicator& comm, int axis, const ParticleSet<D>& ps) {
+    std::vector<double> coords;
+    std::vector<std::int64_t> ids;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == ParticleKind::fluid) {
+            coords.push_back(ps.x[axis][i]);
+            ids.push_back(ps.id[i]);
+        }
+    return equalCountSlabs(comm, axis, coords, ids);
+}
+
+template <int D>
+SlabBounds initialBounds(const Communicator& comm, const DecomposeParDict& dict, const CaseMeta& meta,
+                         const ParticleSet<D>& ps) {
+    const int axis = dict.axis;
+    if (dict.method == DecompositionMethod::balanced)
+        return balancedBounds(comm, axis, ps);
+    double lo = meta.domainMin[axis], hi = meta.domainMax[axis];
+    if (!(hi > lo)) {
+        lo = std::numeric_limits<double>::infinity();
+        hi = -lo;
+        for (double c : ps.x[axis]) {
+            lo = std::min(lo, c);
+            hi = std::max(hi, c);
+        }
+        lo = comm.min(lo);
+        hi = comm.max(hi);
+    }
+    return equalWidthSlabs(comm.size(), axis, lo, hi);
+}
+
+template Diagnostics globalDiagnostics<2>(const Communicator&, const ParticleSet<2>&, const Vec<2, double>&);
+template Diagnostics globalDiagnostics<3>(const Communicator&, const ParticleSet<3>&, const Vec<3, double>&);
+template SlabBounds balancedBounds<2>(const Communicator&, int, const ParticleSet<2>&);
+template SlabBounds balancedBounds<3>(const Communicator&, int, const ParticleSet<3>&);
+template SlabBounds initialBounds<2>(const Communicator&, const DecomposeParDict&, const CaseMeta&,
+                                     const ParticleSet<2>&);
+template SlabBounds initialBounds<3>(const Communicator&, const DecomposeParDict&, const CaseMeta&,
+                                     const ParticleSet<3>&);
+
+} // namespace sph

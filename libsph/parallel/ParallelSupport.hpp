@@ -1,0 +1,49 @@
+#pragma once
+// Pieces of the parallel time loop that are not the loop itself: the start point, the case name, the global
+// diagnostics and the slab bounds a run starts with.
+#include "engines/Engine.hpp"
+#include "parallel/DecomposeParDict.hpp"
+#include "parallel/SlabDecomposition.hpp"
+#include <filesystem>
+#include <streambuf>
+#include <string>
+
+namespace sph {
+
+struct ParallelStart {
+    std::filesystem::path stateFile;
+    double time = 0;
+};
+
+// The state file startFrom names (as the serial solver picks it); InputError when there is none.
+ParallelStart findParallelStart(const std::filesystem::path& caseDir, StartFrom from);
+
+// How many particles earlier runs removed: those of 0/ (when readable) beyond the start state's `count`.
+std::size_t removedBeforeThisRun(const std::filesystem::path& caseDir, std::size_t count);
+
+// The case directory's name, as the VTK files are named ("-case ." gives the working directory's name).
+std::string caseNameOf(const std::filesystem::path& caseDir);
+
+// computeDiagnostics of every rank's owned particles, summed (mass, momentum, energies) or min/max-ed over
+// the ranks with MPI_Allreduce. The sums are grouped by rank, so their last digits may differ from the
+// serial run's.
+template <int D>
+Diagnostics globalDiagnostics(const Communicator& comm, const ParticleSet<D>& owned, const Vec<D, double>& g);
+
+// The bounds a run starts with: simple, equal-width slabs of the domain along the axis (of the particles'
+// extent when the case has no domain); balanced, equal fluid counts. ps: this rank's particles (collective).
+template <int D>
+SlabBounds initialBounds(const Communicator& comm, const DecomposeParDict& dict, const CaseMeta& meta,
+                         const ParticleSet<D>& ps);
+
+// Bounds with equal fluid counts of the particles the ranks hold now (collective).
+template <int D> SlabBounds balancedBounds(const Communicator& comm, int axis, const ParticleSet<D>& ps);
+
+// Where the ranks other than 0 write their log: nowhere.
+class NullBuffer : public std::streambuf {
+  protected:
+    int overflow(int c) override { return c == traits_type::eof() ? 0 : c; }
+    std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+} // namespace sph

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# sphFoam -parallel end to end (ctest mpi.sphFoamParallel): usage parallel_restart.sh <sourceDir> <buildDir> [mpirun]
+#  1. tests/data/damBreak2DParallel run serially to 0.6 s, and in parallel: 3 ranks (simple) to 0.4 s, then a
+#     restart on 2 ranks (balanced) from that 3-rank output to 0.6 s. Every state file, VTK file and the
+#     .vtk.series index must equal the serial run's byte for byte.
+#  2. tests/data/damBreak3DSmall, 60 steps on 2 ranks (balanced along y) against the serial run (3D).
+#  3. numberOfSubdomains different from mpirun -np: exit 1, the message once, nothing written.
+#  4. a numerical fault on 2 ranks: exit 1, the message once, postProcessing/fault/<time>/ written.
+set -euo pipefail
+src=$1
+build=$2
+mpirun=${3:-mpirun}
+bin=$build/applications
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
+work=$(mktemp -d "${TMPDIR:-/tmp}/sphMpiE2E.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() {
+    echo "parallel_restart: FAIL: $*" >&2
+    exit 1
+}
+setkey() { sed -i "s|^$2:.*|$2: $3|" "$1"; } # file key value (the first occurrence at the line start)
+parallel() {                                  # ranks case
+    local log=$2/log.sphFoam.np$1
+    "$mpirun" --oversubscribe -np "$1" "$bin/sphFoam" -case "$2" -parallel > "$log" 2>&1 ||
+        { cat "$log"; fail "mpirun -np $1 sphFoam -case $2 -parallel failed"; }
+}
+same() { cmp -s "$1" "$2" || fail "$2 differs from $1"; }
+
+# 1. serial, then 3 ranks and a restart on 2
+cp -r "$src/tests/data/damBreak2DParallel" "$work/serial"
+"$bin/sphSeed" -case "$work/serial" > "$work/serial/log.sphSeed"
+cp -r "$work/serial" "$work/par"
+"$bin/sphFoam" -case "$work/serial" > "$work/serial/log.sphFoam" || fail "serial sphFoam failed"
+setkey "$work/par/system/decomposeParDict" numberOfSubdomains 3
+setkey "$work/par/system/controlDict" endTime 0.4
+parallel 3 "$work/par"
+[[ -f $work/par/0.4/particles && ! -e $work/par/0.6 ]] || fail "the 3-rank run did not stop at 0.4"
+setkey "$work/par/system/decomposeParDict" numberOfSubdomains 2
+setkey "$work/par/system/decomposeParDict" method balanced
+printf 'balancedCoeffs:\n  rebalanceInterval: 100   # -, steps between moves of the bounds\n' >> "$work/par/system/decomposeParDict"
+setkey "$work/par/system/controlDict" endTime 0.6
+setkey "$work/par/system/controlDict" startFrom latestTime
+parallel 2 "$work/par"
+grep -q "^Start      : .*0.4/particles" "$work/par/log.sphFoam.np2" || fail "the 2-rank run did not restart from 0.4"
+grep -q "bounds moved [1-9]" "$work/par/log.sphFoam.np2" || fail "balanced did not move its bounds"
+for t in 0 0.2 0.4 0.6; do same "$work/serial/$t/particles" "$work/par/$t/particles"; done
+n=0
+for f in "$work"/serial/VTK/serial_*.vtk; do
+    same "$f" "$work/par/VTK/par_${f##*/serial_}"
+    n=$((n + 1))
+done
+[[ $n -eq 4 ]] || fail "expected 4 VTK files, found $n"
+sed 's/serial_/par_/g' "$work/serial/VTK/serial.vtk.series" > "$work/expected.series"
+same "$work/expected.series" "$work/par/VTK/par.vtk.series"
+echo "parallel_restart: 2D: serial = 3 ranks to 0.4 s + restart on 2 ranks (balanced) to 0.6 s, byte for byte" \
+    "(4 state files, $n VTK files, the series)"
+
+# 2. 3D, balanced along y, 60 steps
+cp -r "$src/tests/data/damBreak3DSmall" "$work/s3"
+setkey "$work/s3/system/controlDict" engine cpu
+sed -i 's|^# maxSteps:.*|maxSteps: 60|' "$work/s3/system/controlDict"
+grep -q "^maxSteps: 60" "$work/s3/system/controlDict" || echo "maxSteps: 60" >> "$work/s3/system/controlDict"
+"$bin/sphSeed" -case "$work/s3" > "$work/s3/log.sphSeed"
+cp -r "$work/s3" "$work/p3"
+cat > "$work/p3/system/decomposeParDict" << 'DICT'
+numberOfSubdomains: 2   # -
+method: balanced        # simple | balanced
+axis: y                 # x | y | z
+migrationInterval: 10   # -
+balancedCoeffs:
+  rebalanceInterval: 30 # -
+DICT
+"$bin/sphFoam" -case "$work/s3" > "$work/s3/log.sphFoam" || fail "serial 3D sphFoam failed"
+parallel 2 "$work/p3"
+last=$(ls -d "$work"/s3/0.* | sort | tail -n 1)
+last=${last##*/}
+same "$work/s3/$last/particles" "$work/p3/$last/particles"
+echo "parallel_restart: 3D: 60 steps on 2 ranks (balanced along y) = serial, byte for byte (time $last)"
+
+# 3. the wrong number of ranks
+cp -r "$src/tests/data/damBreak2DParallel" "$work/wrong"
+cp -r "$work/serial/0" "$work/wrong/"
+if "$mpirun" --oversubscribe -np 3 "$bin/sphFoam" -case "$work/wrong" -parallel > "$work/wrong.log" 2>&1; then
+    fail "numberOfSubdomains 2 on 3 ranks did not fail"
+fi
+[[ $(grep -c "numberOfSubdomains: is 2 but sphFoam -parallel runs on 3 MPI ranks" "$work/wrong.log") -eq 1 ]] ||
+    { cat "$work/wrong.log"; fail "the rank-count error is not reported once"; }
+[[ ! -e $work/wrong/VTK ]] || fail "the failed run wrote VTK/"
+echo "parallel_restart: numberOfSubdomains 2 under mpirun -np 3 fails with one message"
+# 4. a numerical fault (the density band made narrower than the hydrostatic start): exit 1, one message, and
+#    the diagnostic written from the gathered state
+cp -r "$src/tests/data/damBreak2DParallel" "$work/fault"
+cp -r "$work/serial/0" "$work/fault/"
+echo "rhoMaxFactor: 1.001          # -, a fault at the first step" >> "$work/fault/system/controlDict"
+if "$mpirun" --oversubscribe -np 2 "$bin/sphFoam" -case "$work/fault" -parallel > "$work/fault.log" 2>&1; then
+    fail "the faulty run did not fail"
+fi
+[[ $(grep -c "FATAL ERROR" "$work/fault.log") -eq 1 ]] && grep -q "numerical fault at step 1.*density out of band at particle id" "$work/fault.log" ||
+    { cat "$work/fault.log"; fail "the fault is not reported once, naming the particle"; }
+ls "$work"/fault/postProcessing/fault/*/fault.txt "$work"/fault/postProcessing/fault/*/particles > /dev/null ||
+    fail "no fault diagnostic written"
+echo "parallel_restart: a numerical fault on 2 ranks: one message naming the particle, postProcessing/fault written"
+echo "parallel_restart: passed"

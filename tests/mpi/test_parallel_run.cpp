@@ -1,0 +1,170 @@
+// The domain decomposition on 2 or 3 CPU ranks (whatever mpirun -np gives) against the serial CPU engine.
+#include "ParallelTestSupport.hpp"
+#include "neighbours/NeighbourList.hpp"
+#include <gtest/gtest.h>
+#include <map>
+
+namespace sph::test {
+namespace {
+
+constexpr long kSteps = 500;
+
+struct Runs {
+    ParticleSet<2> serial;
+    DecomposedRun<2> parallel;
+};
+
+// One serial and one decomposed run per integrator, shared by the tests below (each is seconds of work).
+const Runs& runsFor(IntegratorType integrator) {
+    static std::map<IntegratorType, Runs> cache;
+    auto it = cache.find(integrator);
+    if (it != cache.end())
+        return it->second;
+    const Communicator comm;
+    SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());
+    c.settings.integrator = integrator;
+    Runs r;
+    if (comm.rank() == 0)
+        r.serial = runSerial(c, c.settings, kSteps);
+    r.parallel = runDecomposed(c, c.settings, columnCuts(comm.size()), kSteps, 20);
+    return cache.emplace(integrator, std::move(r)).first->second;
+}
+
+void expectMatchesSerial(IntegratorType integrator, const char* name) {
+    const Communicator comm;
+    const Runs& r = runsFor(integrator);
+    ASSERT_FALSE(r.parallel.fault);
+    if (comm.rank() != 0)
+        return;
+    ASSERT_EQ(r.parallel.all.size(), r.serial.size());
+    const auto d = compareBitwise(r.parallel.all, r.serial);
+    std::cout << "[ " << name << " ] " << comm.size() << " ranks, " << kSteps << " steps, " << r.serial.size()
+              << " particles: " << d.differing << " differ from the serial run (max |dx| = " << d.maxDx
+              << " m), " << r.parallel.migrated << " migrated in " << r.parallel.migrations
+              << " migrations\n";
+    // The neighbour sums run in the serial order and the step is the serial one: bit-identical, not close.
+    EXPECT_EQ(d.differing, 0u);
+    EXPECT_EQ(d.maxDx, 0.0);
+}
+
+TEST(ParallelRun, PredictorCorrector500StepsBitIdenticalToSerial) {
+    expectMatchesSerial(IntegratorType::predictorCorrector, "predictorCorrector");
+}
+
+TEST(ParallelRun, Leapfrog500StepsBitIdenticalToSerial) {
+    // leapfrog carries its last rates from step to step: they migrate with the particles
+    expectMatchesSerial(IntegratorType::leapfrog, "leapfrog");
+}
+
+TEST(ParallelRun, MigrationNeitherLosesNorDuplicatesParticles) {
+    const Communicator comm;
+    const Runs& r = runsFor(IntegratorType::predictorCorrector);
+    for (const auto& p : r.parallel.problems)
+        ADD_FAILURE() << p;
+    // the test is only worth something if particles did cross the bounds
+    EXPECT_GT(r.parallel.migrated, 20);
+    EXPECT_GE(r.parallel.migrations, int(kSteps / 20) - 1);
+}
+
+struct IdPair {
+    std::int64_t i, j;
+};
+
+// (id_i, id_j) of every neighbour j of the first `owned` particles, in list order.
+template <int D>
+std::vector<IdPair> neighbourPairs(const ParticleSet<D>& ps, std::size_t owned, const EngineSettings<D>& s,
+                                   bool idOrder) {
+    NeighbourList<D> nl;
+    if (idOrder)
+        nl.setOrderKey(ps.id.data());
+    std::array<const double*, D> x;
+    for (int k = 0; k < D; ++k)
+        x[k] = ps.x[k].data();
+    nl.buildCellList(x, ps.size(), interactionRadius(s.params), s.meta.domainMin.data(),
+                     s.meta.domainMax.data());
+    std::vector<IdPair> out;
+    for (std::size_t i = 0; i < owned; ++i)
+        for (const std::uint32_t* j = nl.begin(i); j != nl.end(i); ++j)
+            out.push_back({ps.id[i], ps.id[*j]});
+    return out;
+}
+
+// Each rank's owned particles, with the halo refresh() gives them, have exactly the serial neighbour lists
+// (same ids, same order), at the start and after 200 steps of collapse (particles off their slabs by then).
+void expectSerialNeighbourLists(long steps) {
+    const Communicator comm;
+    SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());
+    const DecomposedRun<2> run = runDecomposed(c, c.settings, columnCuts(comm.size()), steps, 20);
+    DomainExchange<2> ex(comm, run.bounds, interactionRadius(c.settings.params));
+    ParticleSet<2> local = run.owned;
+    ex.setOwned(local.size());
+    ex.refresh(local);
+    const auto mine = neighbourPairs(local, ex.owned(), c.settings, true);
+    const long long haloTotal = comm.sum((long long)ex.haloSize());
+    std::vector<IdPair> gathered = comm.gatherToRoot(mine);
+    if (comm.rank() != 0)
+        return;
+    std::stable_sort(gathered.begin(), gathered.end(),
+                     [](const IdPair& a, const IdPair& b) { return a.i < b.i; });
+    const auto serial = neighbourPairs(run.all, run.all.size(), c.settings, false); // index order = id order
+    ASSERT_EQ(gathered.size(), serial.size());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < serial.size(); ++k)
+        differing += gathered[k].i != serial[k].i || gathered[k].j != serial[k].j;
+    std::cout << "[ neighbours ] after " << steps << " steps: " << serial.size() << " pairs, " << differing
+              << " differ; " << haloTotal << " halo copies on " << comm.size() << " ranks\n";
+    EXPECT_EQ(differing, 0u);
+    EXPECT_GT(haloTotal, 0);
+}
+
+TEST(ParallelHalo, NeighbourListsEqualSerialAtStart) {
+    expectSerialNeighbourLists(0);
+}
+TEST(ParallelHalo, NeighbourListsEqualSerialAfter200Steps) {
+    expectSerialNeighbourLists(200);
+}
+
+TEST(ParallelBalanced, MovesBoundsAndKeepsFluidCountsWithin10Percent) {
+    const Communicator comm;
+    SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());
+    // simple slabs of the domain leave all the fluid (x < 8.25 m of [-1, 33] m) on rank 0
+    const SlabBounds simple = equalWidthSlabs(comm.size(), 0, c.meta.domainMin[0], c.meta.domainMax[0]);
+    ParticleSet<2> ps;
+    if (comm.rank() == 0)
+        ps = c.particles;
+    DomainExchange<2> ex(comm, simple, interactionRadius(c.settings.params));
+    ex.migrate(ps);
+    const double before = countImbalance(comm.allgather((long long)ps.countKind(ParticleKind::fluid)));
+    ex.setBounds(balancedBounds(comm, 0, ps));
+    ex.migrate(ps);
+    const auto fluid = comm.allgather((long long)ps.countKind(ParticleKind::fluid));
+    const double after = countImbalance(fluid);
+    EXPECT_NE(ex.bounds().cuts, simple.cuts);
+    EXPECT_NEAR(before, comm.size() - 1.0, 1e-12);
+    // lattice planes of 16 particles are split by id: the counts are equal to one particle
+    long long lo = fluid[0], hi = fluid[0];
+    for (long long f : fluid) {
+        lo = std::min(lo, f);
+        hi = std::max(hi, f);
+    }
+    EXPECT_LE(hi - lo, 1);
+    EXPECT_LE(after, 0.10);
+    // During the collapse: bounds moved every 100 steps, counts within 10 % after each move.
+    const DecomposedRun<2> run = runDecomposed(c, c.settings, balancedBounds(comm, 0, ps), 400, 20, 100);
+    ASSERT_FALSE(run.fault);
+    EXPECT_EQ(run.imbalanceAfterRebalance.size(), 4u);
+    EXPECT_GE(run.boundMoves, 3);
+    double worst = 0;
+    for (double i : run.imbalanceAfterRebalance)
+        worst = std::max(worst, i);
+    EXPECT_LE(worst, 0.10);
+    for (const auto& p : run.problems)
+        ADD_FAILURE() << p;
+    if (comm.rank() == 0)
+        std::cout << "[ balanced ] " << comm.size() << " ranks: imbalance " << 100 * before
+                  << " % (simple) -> " << 100 * after << " % (balanced); during 400 steps at most "
+                  << 100 * worst << " % after " << run.boundMoves << " moves of the bounds\n";
+}
+
+} // namespace
+} // namespace sph::test

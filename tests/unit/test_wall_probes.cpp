@@ -1,0 +1,263 @@
+// Wall pressure sensors (patch and time averaging), the probesDict reader and the splash-robust height gauge.
+#include "post/HeightGauge.hpp"
+#include "post/ProbesSettings.hpp"
+#include "post/ShepardInterpolation.hpp"
+#include "post/WallPressureProbe.hpp"
+#include "test_dictionaries_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sph {
+namespace {
+
+constexpr double kRho0 = 1000, kG = 9.81;
+
+// A lattice block at lo + (i + 1/2) dx with the hydrostatic density of a free surface at `surface`
+// (P = rho0 g (surface - y), rho from the inverted Tait equation), so its Tait pressures are exactly
+// hydrostatic.
+template <int D>
+ParticleSet<D> hydrostaticBlock(const std::array<int, 3>& n, double dx, const std::array<double, 3>& lo,
+                                double surface, const TaitParams<double>& eos) {
+    ParticleSet<D> ps;
+    const int nz = D == 3 ? n[2] : 1;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i) {
+                const std::size_t p = ps.size();
+                ps.resize(p + 1);
+                ps.x[0][p] = lo[0] + (i + 0.5) * dx;
+                ps.x[1][p] = lo[1] + (j + 0.5) * dx;
+                if constexpr (D == 3)
+                    ps.x[2][p] = lo[2] + (k + 0.5) * dx;
+                for (int c = 0; c < D; ++c)
+                    ps.v[c][p] = 0;
+                ps.rho[p] = taitDensity(eos, kRho0 * kG * (surface - ps.x[1][p]));
+                ps.m[p] = kRho0 * std::pow(dx, D);
+                ps.e[p] = 0;
+                ps.kind[p] = ParticleKind::fluid;
+                ps.id[p] = std::int64_t(p);
+            }
+    return ps;
+}
+
+TaitParams<double> waterEos() {
+    TaitParams<double> eos{kRho0, 0, 7.0, 40.0};
+    eos.B = kRho0 * eos.c0 * eos.c0 / eos.gamma;
+    return eos;
+}
+
+TEST(WallPatchPoints, SymmetricSegmentAndDisc) {
+    WallPatch w;
+    w.centre = {2, 1, 0};
+    w.normal = {-1, 0, 0};
+    w.radius = 0.03;
+    const auto seg = wallPatchPoints<2>(w, 0.005, 0.01); // k = 3: 7 points 0.01 apart
+    ASSERT_EQ(seg.size(), 7u);
+    double meanY = 0;
+    for (const auto& p : seg) {
+        EXPECT_DOUBLE_EQ(p[0], 1.995); // offset along the normal, into the fluid
+        meanY += p[1] / 7;
+    }
+    EXPECT_NEAR(meanY, 1.0, 1e-15);
+    EXPECT_NEAR(seg.front()[1], 1.03, 1e-15);
+    EXPECT_NEAR(seg.back()[1], 0.97, 1e-15);
+
+    w.centre = {0.5, 0.1, 0.4};
+    w.normal = {0, 1, 0};
+    w.radius = 0.02;
+    const auto disc = wallPatchPoints<3>(w, 0.0, 0.005); // k = 4
+    EXPECT_GT(disc.size(), 40u);
+    std::array<double, 3> mean{};
+    for (const auto& p : disc) {
+        EXPECT_DOUBLE_EQ(p[1], 0.1); // in the tangent plane
+        EXPECT_LE(std::hypot(p[0] - 0.5, p[2] - 0.4), 0.02 + 1e-12);
+        for (int k = 0; k < 3; ++k)
+            mean[k] += p[k] / double(disc.size());
+    }
+    EXPECT_NEAR(mean[0], 0.5, 1e-14);
+    EXPECT_NEAR(mean[2], 0.4, 1e-14);
+
+    w.radius = 0;
+    EXPECT_EQ(wallPatchPoints<3>(w, 0.01, 0.005).size(), 1u);
+    EXPECT_THROW(wallPatchPoints<2>(w, 0.0, 0.0), Error);
+}
+
+// Hydrostatic water against a vertical wall: the patch-averaged wall pressure follows rho0 g (H - y).
+TEST(WallPressure, HydrostaticFieldGivesTheLinearProfile2D) {
+    const double dx = 0.01, H = 0.6;
+    const auto eos = waterEos();
+    const auto ps = hydrostaticBlock<2>({100, 60, 1}, dx, {0, 0, 0}, H, eos); // wall at x = 1
+    const FluidInterpolator<2> interp(ps, kInterpolationHOverDx * dx);
+    const auto p = particlePressures(ps, eos);
+    for (double y : {0.05, 0.12, 0.2537, 0.4}) {
+        WallPatch w{"s", {1.0, y, 0}, {-1, 0, 0}, 0.015, {}};
+        const auto pts = wallPatchPoints<2>(w, dx / 2, dx / 2);
+        const auto s = wallPatchPressure(interp, p, pts);
+        EXPECT_EQ(s.wet, s.points);
+        // Shepard is first-order consistent at generic points: error a small fraction of |grad p| dx.
+        EXPECT_NEAR(s.value, kRho0 * kG * (H - y), 0.02 * kRho0 * kG * dx) << y;
+    }
+}
+
+// On a field linear along the wall the patch average equals the centre value: checked where every sampling
+// point sits on a lattice node or midpoint of uniform-density particles (Shepard exact there), in 2D and 3D.
+TEST(WallPressure, PatchAverageOfLinearFieldIsTheCentreValue) {
+    const double dx = 0.02;
+    const auto eos = waterEos();
+    auto ps2 = hydrostaticBlock<2>({60, 60, 1}, dx, {0, 0, 0}, 1.5, eos);
+    std::fill(ps2.rho.begin(), ps2.rho.end(), kRho0); // equal volumes: a symmetric Shepard neighbourhood
+    const FluidInterpolator<2> i2(ps2, kInterpolationHOverDx * dx);
+    std::vector<double> f(ps2.size());
+    for (std::size_t j = 0; j < ps2.size(); ++j)
+        f[j] = 3e3 + 700 * ps2.x[0][j] - 2e3 * ps2.x[1][j];
+    WallPatch w{"c", {0.6, 0.6, 0}, {-1, 0, 0}, 0.1, {}};
+    const auto s2 = wallPatchPressure(i2, f, wallPatchPoints<2>(w, 0.0, dx / 2));
+    const double centre2 = 3e3 + 700 * 0.6 - 2e3 * 0.6;
+    EXPECT_NEAR(s2.value, centre2, 1e-9 * centre2);
+
+    auto ps3 = hydrostaticBlock<3>({20, 20, 20}, dx, {0, 0, 0}, 0.5, eos);
+    std::fill(ps3.rho.begin(), ps3.rho.end(), kRho0);
+    const FluidInterpolator<3> i3(ps3, kInterpolationHOverDx * dx);
+    std::vector<double> g(ps3.size());
+    for (std::size_t j = 0; j < ps3.size(); ++j)
+        g[j] = 1e4 + 50 * ps3.x[0][j] - 900 * ps3.x[1][j] + 300 * ps3.x[2][j];
+    WallPatch d{"d", {0.2, 0.2, 0.2}, {1, 0, 0}, 0.04, {}};
+    const auto s3 = wallPatchPressure(i3, g, wallPatchPoints<3>(d, 0.0, dx / 2));
+    const double centre3 = 1e4 + 50 * 0.2 - 900 * 0.2 + 300 * 0.2;
+    EXPECT_NEAR(s3.value, centre3, 1e-9 * centre3);
+}
+
+// A sensor half above the free surface: its dry points count as zero pressure.
+TEST(WallPressure, DryPointsCountAsZero) {
+    const double dx = 0.01, H = 0.3;
+    const auto eos = waterEos();
+    const auto ps = hydrostaticBlock<2>({50, 30, 1}, dx, {0, 0, 0}, H, eos);
+    const FluidInterpolator<2> interp(ps, kInterpolationHOverDx * dx);
+    const auto p = particlePressures(ps, eos);
+    WallPatch w{"s", {0.5, H, 0}, {-1, 0, 0}, 0.1, {}}; // from 0.2 to 0.4 m: the upper part is dry
+    const auto pts = wallPatchPoints<2>(w, dx / 2, dx / 2);
+    const auto s = wallPatchPressure(interp, p, pts);
+    EXPECT_GT(s.wet, s.points / 3);
+    EXPECT_LT(s.wet, s.points * 2 / 3);
+    double wetSum = 0;
+    for (const auto& x : pts)
+        wetSum += interp.interpolate(x, p).value;
+    EXPECT_NEAR(s.value, wetSum / double(pts.size()), 1e-9 * wetSum);
+    EXPECT_LT(s.value, 0.5 * kRho0 * kG * 0.1); // well below the wet half's mean
+}
+
+TEST(MovingAverage, CentredWindow) {
+    std::vector<double> t;
+    std::vector<std::vector<double>> rows;
+    for (int i = 0; i <= 10; ++i) {
+        t.push_back(0.1 * i);
+        rows.push_back({0.1 * i, (i % 2) ? 1.0 : -1.0});
+    }
+    const auto a = centredMovingAverage(t, rows, 0.4); // 5 samples inside, fewer at the ends
+    for (int i = 2; i <= 8; ++i)
+        EXPECT_NEAR(a[i][0], 0.1 * i, 1e-12) << i; // linear: unchanged
+    EXPECT_NEAR(a[0][0], 0.1, 1e-12);              // samples 0, 1, 2
+    EXPECT_NEAR(a[10][0], 0.9, 1e-12);             // samples 8, 9, 10
+    EXPECT_NEAR(std::fabs(a[5][1]), 0.2, 1e-12);   // an alternating signal is damped from 1 to 1/5
+    EXPECT_EQ(centredMovingAverage(t, rows, 0), rows);
+    std::swap(t[3], t[4]);
+    EXPECT_THROW(centredMovingAverage(t, rows, 0.4), Error);
+}
+
+// A splash sheet above an air gap: the floor-connected gauge reads the water's depth, the highest-crossing
+// gauge the top of the sheet.
+TEST(HeightGauge, FloorConnectedIgnoresSheetAboveGap) {
+    const double dx = 0.05;
+    const auto eos = waterEos();
+    auto ps = hydrostaticBlock<2>({40, 20, 1}, dx, {0, 0, 0}, 1.0, eos);           // 1 m of water
+    const auto sheet = hydrostaticBlock<2>({40, 4, 1}, dx, {0, 1.5, 0}, 1.7, eos); // 0.2 m sheet at 1.5 m
+    const std::size_t n = ps.size();
+    ps.resize(n + sheet.size());
+    for (std::size_t j = 0; j < sheet.size(); ++j) {
+        for (int k = 0; k < 2; ++k) {
+            ps.x[k][n + j] = sheet.x[k][j];
+            ps.v[k][n + j] = 0;
+        }
+        ps.rho[n + j] = sheet.rho[j];
+        ps.m[n + j] = sheet.m[j];
+        ps.e[n + j] = 0;
+        ps.kind[n + j] = ParticleKind::fluid;
+        ps.id[n + j] = std::int64_t(n + j);
+    }
+    const FluidInterpolator<2> interp(ps, kInterpolationHOverDx * dx);
+    EXPECT_NEAR(gaugeHeight(interp, GaugePosition<2>{1.0}, 0.0, dx, GaugeMethod::floorConnected), 1.0,
+                dx / 2);
+    EXPECT_NEAR(gaugeHeight(interp, GaugePosition<2>{1.0}, 0.0, dx, GaugeMethod::highestCrossing), 1.7,
+                dx / 2);
+    // Dry floor under a sheet: the floor-connected gauge reads 0.
+    EXPECT_EQ(gaugeHeight(interp, GaugePosition<2>{1.0}, -1.0, dx, GaugeMethod::floorConnected), 0.0);
+
+    const auto ps3 = hydrostaticBlock<3>({12, 10, 12}, dx, {0, 0, 0}, 0.5, eos);
+    const FluidInterpolator<3> i3(ps3, kInterpolationHOverDx * dx);
+    EXPECT_NEAR(gaugeHeight(i3, GaugePosition<3>{0.3, 0.3}, 0.0, dx, GaugeMethod::floorConnected), 0.5,
+                dx / 2);
+}
+
+const std::string kProbes = "system/probesDict";
+
+TEST(ProbesSettings, ReadsWallProbesAndChecks) {
+    test::ScratchCase sc;
+    sc.write(kProbes, "pressureProbes: [[1, 2]]\n"
+                      "wallPressureProbes:\n"
+                      "  - name: P1\n"
+                      "    position: [3.22, 0.12]\n"
+                      "    normal: [-2, 0]\n"
+                      "    radius: 0.01\n"
+                      "  - position: [3.22, 0.3]\n"
+                      "    normal: [-1, 0]\n"
+                      "    radius: 0\n"
+                      "    offset: 0.002\n"
+                      "timeWindow: 0.01\n"
+                      "heightGauges: [1.0, 2.0]\n"
+                      "heightMethod: floorConnected\n");
+    const ProbesSettings s = readProbesSettings(sc.dir());
+    ASSERT_EQ(s.wallProbes.size(), 2u);
+    EXPECT_EQ(s.wallProbes[0].name, "P1");
+    EXPECT_EQ(s.wallProbes[1].name, "wall1");
+    EXPECT_EQ(s.wallProbes[0].normal, (Point3{-1, 0, 0}));
+    EXPECT_FALSE(s.wallProbes[0].offset.has_value());
+    EXPECT_DOUBLE_EQ(*s.wallProbes[1].offset, 0.002);
+    EXPECT_EQ(s.wallProbeComponents, 2);
+    EXPECT_DOUBLE_EQ(s.timeWindow, 0.01);
+    EXPECT_EQ(s.heightMethod, GaugeMethod::floorConnected);
+    EXPECT_EQ(s.points.gaugeX, (std::vector<double>{1.0, 2.0}));
+    EXPECT_EQ(s.pressureProbeComponents, (std::vector<int>{2}));
+
+    sc.write(kProbes, "wallPressureProbes:\n  - position: [1, 2]\n    normal: [0, 0]\n    radius: 0\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "wallPressureProbes[0].normal",
+                       "zero vector");
+    sc.write(kProbes, "wallPressureProbes:\n  - position: [1, 2]\n    normal: [1, 0, 0]\n    radius: 0\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "wallPressureProbes[0].normal",
+                       "expected 2 components");
+    sc.write(kProbes, "wallPressureProbes:\n  - position: [1, 2]\n    normal: [1, 0]\n    radius: -1\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 4, "wallPressureProbes[0].radius",
+                       "must be >= 0");
+    sc.write(kProbes,
+             "wallPressureProbes:\n  - position: [1, 2]\n    normal: [1, 0]\n    radius: 0\n    raduis: 1\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 5, "wallPressureProbes[0].raduis",
+                       "did you mean 'radius'?");
+    sc.write(kProbes, "wallPressureProbes:\n  - {name: a, position: [1, 2], normal: [1, 0], radius: 0}\n"
+                      "  - {name: a, position: [1, 3], normal: [1, 0], radius: 0}\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "wallPressureProbes[1].name", "earlier");
+    sc.write(kProbes, "wallPressureProbes:\n  - {position: [1, 2], normal: [1, 0], radius: 0}\n"
+                      "  - {position: [1, 3, 1], normal: [1, 0, 0], radius: 0}\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "wallPressureProbes[1].position",
+                       "either 2D or 3D");
+    sc.write(kProbes, "timeWindow: -0.1\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 1, "timeWindow", "must be >= 0");
+    sc.write(kProbes, "heightMethod: lowest\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 1, "heightMethod", "floorConnected");
+    sc.write(kProbes, "heightGauges:\n  - 4.0\n  - [1, 2]\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "heightGauges[1]", "mixes x positions");
+}
+
+} // namespace
+} // namespace sph
