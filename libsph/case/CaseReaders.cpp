@@ -131,32 +131,6 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
     return s;
 }
 
-ProbesDict readProbesDict(const fs::path& caseDir) {
-    Dictionary d = Dictionary::load(caseDir / "system" / "probesDict");
-    d.allowKeys({"pressureProbes", "heightGauges"});
-    ProbesDict p;
-    // The dimension lives in seedDict, which this utility does not need: take 2 or 3 components as given.
-    p.pressureProbes = d.pointList("pressureProbes", 0);
-
-    const auto gauges = d.sequence("heightGauges");
-    for (std::size_t i = 0; i < gauges.size(); ++i) {
-        const std::string key = "heightGauges[" + std::to_string(i) + "]";
-        const int line = Dictionary::lineOf(gauges[i], d.lineOf("heightGauges"));
-        if (gauges[i].IsScalar()) {
-            if (!p.gauges.empty())
-                throw d.errorAt(line, key, "mixes x positions (2D) with [x, z] pairs (3D); use one form");
-            p.gaugeX.push_back(d.toNumber(gauges[i], key, line));
-        } else {
-            if (!p.gaugeX.empty())
-                throw d.errorAt(line, key, "mixes x positions (2D) with [x, z] pairs (3D); use one form");
-            const Point3 xz = d.toPoint(gauges[i], key, line, 2);
-            p.gauges.push_back({xz[0], 0, xz[1]});
-        }
-    }
-    d.finish();
-    return p;
-}
-
 SurgeFrontDict readSurgeFrontDict(const fs::path& caseDir) {
     Dictionary d = Dictionary::load(caseDir / "system" / "surgeFrontDict");
     d.allowKeys({"columnWidth", "originX", "floorBand", "maxGap"});

@@ -46,14 +46,15 @@ struct Diagnostics {
 // The hook of the domain decomposition (libsph/parallel, sphFoam -parallel). An engine given one integrates
 // the particles passed to setState (this rank's own) and, before every rate evaluation, lets refresh() append
 // halo copies of other ranks' particles behind them, which it reads as neighbours but never integrates; it
-// sums each particle's neighbours in increasing id order (the serial order) and makes the step size and the
-// fault test global. Serial runs set none.
+// sums each particle's neighbours in increasing id order (the serial order) and makes the step size, the
+// fault test and the choice to evaluate rates at the start of a step global (every rank then makes the same
+// collective calls, also one that owns no particle). Serial runs set none.
 template <int D> class HaloExchange {
   public:
     virtual ~HaloExchange() = default;
     virtual void refresh(ParticleSet<D>& ps) = 0;  // ps: the setState particles first; resized
     virtual double globalMinDeltaT(double dt) = 0; // s, min over ranks; NaN when any rank's is NaN
-    virtual bool anyFault(bool localFault) = 0;    // whether any rank found a fault this step
+    virtual bool anyRank(bool local) = 0;          // whether local is true on any rank
 };
 // AdvanceResult::faultMessage on the ranks that stopped for another rank's fault.
 inline constexpr const char* kFaultOnAnotherRank = "numerical fault on another rank";

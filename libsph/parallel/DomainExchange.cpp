@@ -4,6 +4,12 @@
 
 namespace sph {
 
+namespace {
+template <int D> double carriedStableDeltaT(const CarriedState<D>* c) {
+    return c && !c->empty() ? c->stableDeltaT : std::numeric_limits<double>::infinity();
+}
+} // namespace
+
 template <int D>
 DomainExchange<D>::DomainExchange(const Communicator& comm, SlabBounds bounds, double haloWidth)
     : comm_(comm), bounds_(std::move(bounds)), haloWidth_(haloWidth) {}
@@ -39,13 +45,16 @@ template <int D> double DomainExchange<D>::globalMinDeltaT(double dt) {
     return v[1] < 0 ? std::numeric_limits<double>::quiet_NaN() : v[0];
 }
 
-template <int D> bool DomainExchange<D>::anyFault(bool localFault) {
-    return comm_.max(localFault ? 1.0 : 0.0) > 0;
+template <int D> bool DomainExchange<D>::anyRank(bool local) {
+    return comm_.max(local ? 1.0 : 0.0) > 0;
 }
 
 template <int D> std::size_t DomainExchange<D>::migrate(ParticleSet<D>& ps, CarriedState<D>* carried) {
     const int me = comm_.rank(), ranks = comm_.size();
     const bool withCarried = comm_.max(carried && !carried->empty() ? 1.0 : 0.0) > 0;
+    // each holder's stable step is the min over its own fluid; a rank without rates (one that read no state
+    // file, or owns no particle) has none: +inf, not its default 0, which would stop the run
+    const double stableDeltaT = withCarried ? comm_.min(carriedStableDeltaT(carried)) : 0.0;
     if (withCarried && (!carried || carried->size() != ps.size()))
         throw Error("migration: the carried rates do not match the particles on rank " + std::to_string(me));
     std::vector<std::vector<ParticleRecord<D>>> sendTo(ranks);
@@ -76,8 +85,7 @@ template <int D> std::size_t DomainExchange<D>::migrate(ParticleSet<D>& ps, Carr
         carried->resize(kept + in.size());
         for (std::size_t j = 0; j < in.size(); ++j)
             storeCarried(*carried, kept + j, in[j]);
-        carried->stableDeltaT =
-            comm_.min(carried->stableDeltaT); // each rank's was the min over its own fluid
+        carried->stableDeltaT = stableDeltaT;
     }
     const auto order = idOrder(ps);
     permuteParticles(ps, order);
@@ -110,7 +118,7 @@ ParticleSet<D> DomainExchange<D>::gather(const ParticleSet<D>& ps, const Carried
             carriedOut->resize(in.size());
             for (std::size_t j = 0; j < in.size(); ++j)
                 storeCarried(*carriedOut, j, in[j]);
-            carriedOut->stableDeltaT = comm_.min(carried->stableDeltaT);
+            carriedOut->stableDeltaT = comm_.min(carriedStableDeltaT(carried)); // as in migrate
             permuteCarried(*carriedOut, order);
         }
     }

@@ -22,7 +22,7 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
     // HaloExchange, called by the engine: ps holds owned() owned particles (plus the previous halo, dropped).
     void refresh(ParticleSet<D>& ps) override;
     double globalMinDeltaT(double dt) override;
-    bool anyFault(bool localFault) override;
+    bool anyRank(bool local) override;
 
     std::size_t owned() const { return owned_; }
     // ps (owned particles only) becomes this rank's owned set: call after setting ps outside the engine.

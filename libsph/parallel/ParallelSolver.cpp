@@ -10,6 +10,7 @@
 #include "run/CaseSetup.hpp"
 #include "run/FaultReport.hpp"
 #include "run/OutOfDomain.hpp"
+#include "run/SolverCommon.hpp"
 #include "run/StopSignal.hpp"
 #include <chrono>
 #include <cmath>
@@ -33,8 +34,7 @@ double seconds(Clock::time_point a) {
 
 template <int D> class ParallelTimeLoop {
   public:
-    ParallelTimeLoop(const Communicator& comm, const SolverOptions& opt, std::ostream& log,
-                     ParallelStart start)
+    ParallelTimeLoop(const Communicator& comm, const SolverOptions& opt, std::ostream& log, StartPoint start)
         : comm_(comm), opt_(opt), log_(log), start_(std::move(start)) {}
 
     void run() {
@@ -54,7 +54,7 @@ template <int D> class ParallelTimeLoop {
         const double setupSeconds = seconds(t0);
         fmt::print(log_, "Setup (dictionaries, state, decomposition, engines) = {:.3f} s\n\n", setupSeconds);
 
-        series_.emplace(opt_.caseDir / "VTK" / (caseNameOf(opt_.caseDir) + ".vtk.series"));
+        series_.emplace(opt_.caseDir / "VTK" / (caseName(opt_.caseDir) + ".vtk.series"));
         lastGood_ = exchange_->gather(ps);
         lastGoodTs_ = ts;
         if (ts.step == 0)
@@ -257,10 +257,7 @@ template <int D> class ParallelTimeLoop {
     }
 
     void writeVtkOnly(const ParticleSet<D>& all, const TimeState& ts) {
-        const std::string name = fmt::format("{}_{}.vtk", caseNameOf(opt_.caseDir), ts.step);
-        writeVtk<D>(opt_.caseDir / "VTK" / name, all, settings_.params.eos, dicts_.control.writeFormat,
-                    ts.time);
-        series_->add(name, ts.time);
+        writeVtkFrame<D>(opt_.caseDir, all, settings_.params.eos, dicts_.control.writeFormat, ts, *series_);
     }
 
     void writeTime(const ParticleSet<D>& all, const CarriedState<D>& carried, const TimeState& ts) {
@@ -271,17 +268,7 @@ template <int D> class ParallelTimeLoop {
     void banner(const ParticleSet<D>& ps, const TimeState& ts, const std::string& note) {
         const long long fluid = comm_.sum((long long)ps.countKind(ParticleKind::fluid));
         const long long total = comm_.sum((long long)ps.size());
-        fmt::print(log_,
-                   "/*---------------------------------------------------------------------------*\\\n");
-        fmt::print(log_, "  sphFoam {}  (commit {})   weakly compressible SPH, {}D, parallel\n",
-                   SPHFOAM_VERSION, SPHFOAM_GIT_COMMIT, D);
-        fmt::print(log_,
-                   "\\*---------------------------------------------------------------------------*/\n");
-        fmt::print(log_, "Case       : {}\n", fs::absolute(opt_.caseDir).lexically_normal().string());
-        fmt::print(log_, "Start      : {} (time {} s, step {})\n", start_.stateFile.string(),
-                   timeName(ts.time), ts.step);
-        if (!note.empty())
-            fmt::print(log_, "{}", note);
+        logBannerHead(log_, D, true, opt_.caseDir, start_, ts, note);
         fmt::print(log_, "Engine     : {} on each of {} MPI ranks\n", engine_->name(), comm_.size());
         fmt::print(log_, "Particles  : {} fluid, {} boundary, {} total\n", fluid, total - fluid, total);
         fmt::print(log_, "Decompose  : {} slabs along {}, method {}, migration every {} steps{}\n",
@@ -292,12 +279,7 @@ template <int D> class ParallelTimeLoop {
                        ? fmt::format(", bounds moved every {} steps", decomp_.rebalanceInterval)
                        : std::string());
         logSubdomains(ps);
-        const auto& p = settings_.params;
-        fmt::print(log_,
-                   "Physics    : h = {:.6g} m, radius = {:.6g} m, c0 = {:.6g} m/s, B = {:.6g} Pa, "
-                   "alpha = {}, beta = {}, XSPH eps = {}, LJ D = {:.6g} r0 = {:.6g}\n\n",
-                   p.kernel.h, p.kernel.radius, p.eos.c0, p.eos.B, p.alpha, p.beta, p.xsphEps, p.lj.D,
-                   p.lj.r0);
+        logPhysics(log_, settings_.params);
     }
 
     void logSubdomains(const ParticleSet<D>& ps) {
@@ -315,18 +297,10 @@ template <int D> class ParallelTimeLoop {
                   double simStart, Clock::time_point loopStart, Clock::time_point t0) {
         const auto& cd = dicts_.control;
         totalParticles_ = std::size_t(comm_.sum((long long)ps.size()));
-        const double wall = seconds(loopStart);
-        const double rate =
-            advanceSeconds > 0 ? double(intervalSteps) * double(totalParticles_) / advanceSeconds : 0;
-        const double frac = (ts.time - simStart) / std::max(1e-300, cd.endTime - simStart);
-        const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
-        const Diagnostics dg = globalDiagnostics(comm_, ps, settings_.params.g);
-        fmt::print(log_, "Time = {}\n", timeName(ts.time));
-        fmt::print(log_,
-                   "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
-                   ts.deltaT, intervalSteps, ts.step, rate, eta);
-        fmt::print(log_, "mass = {:.10g}  E = {:.8g} J  rho = [{:.6g}, {:.6g}]  |v|max = {:.4g} m/s\n",
-                   dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
+        const Diagnostics dg = globalDiagnostics(comm_, ps, settings_.params.g); // collective: every rank
+        logWriteTime(
+            log_, ts,
+            {intervalSteps, totalParticles_, advanceSeconds, simStart, cd.endTime, seconds(loopStart)}, dg);
         logSubdomains(ps);
         fmt::print(log_, "Migrated   : {} particles in all, bounds moved {} times\n", migrated_, rebalances_);
         fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
@@ -337,7 +311,7 @@ template <int D> class ParallelTimeLoop {
     const Communicator& comm_;
     const SolverOptions& opt_;
     std::ostream& log_;
-    ParallelStart start_;
+    StartPoint start_;
     CaseDictionaries dicts_;
     DecomposeParDict decomp_;
     CaseMeta meta_;
@@ -363,14 +337,14 @@ void runParallelSolver(const SolverOptions& opt, std::ostream& log) {
     std::string failure;
     try {
         StopSignalGuard guard(opt.handleSignals);
-        ParallelStart start;
+        StartPoint start;
         int dimension = 0;
         collectively(comm, [&] {
             if (!fs::is_directory(opt.caseDir))
                 throw Error("case directory " + opt.caseDir.string() + " does not exist");
             const ControlDict cd =
                 readCaseDictionaries(opt.caseDir).control; // every dictionary, before any work
-            start = findParallelStart(opt.caseDir, cd.startFrom);
+            start = findStart(opt.caseDir, cd.startFrom);
             dimension = readStateHeader(start.stateFile).dimension;
         });
         if (dimension == 2)

@@ -1,46 +1,8 @@
 #include "parallel/ParallelSupport.hpp"
-#include "io/StateFile.hpp"
-#include "io/TimeDirectories.hpp"
 #include <cmath>
 #include <limits>
 
 namespace sph {
-
-namespace fs = std::filesystem;
-
-ParallelStart findParallelStart(const fs::path& caseDir, StartFrom from) {
-    const auto times = listTimeDirectories(caseDir);
-    const std::string control = (caseDir / "system" / "controlDict").string();
-    if (times.empty())
-        throw InputError(control, 0, "startFrom",
-                         "no time directory with a state file in " + caseDir.string() +
-                             " (run sphSeed first)");
-    if (from == StartFrom::startTime) {
-        if (std::abs(times.front().time) > 1e-12)
-            throw InputError(control, 0, "startFrom",
-                             "startTime: there is no 0/ directory (run sphSeed first)");
-        return {times.front().path / kStateFileName, times.front().time};
-    }
-    return {times.back().path / kStateFileName, times.back().time};
-}
-
-std::size_t removedBeforeThisRun(const fs::path& caseDir, std::size_t count) {
-    std::error_code ec;
-    const fs::path zero = caseDir / "0" / kStateFileName;
-    if (!fs::is_regular_file(zero, ec))
-        return 0;
-    try {
-        const StateHeader h = readStateHeader(zero);
-        return h.count > count ? std::size_t(h.count - count) : 0;
-    } catch (const std::exception&) {
-        return 0; // an unreadable 0/ does not stop a restart from a later time; count from the start state
-    }
-}
-
-std::string caseNameOf(const fs::path& caseDir) {
-    fs::path p = fs::absolute(caseDir).lexically_normal();
-    return (p.filename().empty() ? p.parent_path().filename() : p.filename()).string();
-}
 
 template <int D>
 Diagnostics globalDiagnostics(const Communicator& comm, const ParticleSet<D>& owned,

@@ -1,6 +1,6 @@
 #pragma once
-// Pieces of the parallel time loop that are not the loop itself: the start point, the case name, the global
-// diagnostics and the slab bounds a run starts with.
+// Pieces of the parallel time loop that are not the loop itself: the global diagnostics and the slab bounds a
+// run starts with (what it shares with the serial loop is in run/SolverCommon.hpp).
 #include "engines/Engine.hpp"
 #include "parallel/DecomposeParDict.hpp"
 #include "parallel/SlabDecomposition.hpp"
@@ -9,20 +9,6 @@
 #include <string>
 
 namespace sph {
-
-struct ParallelStart {
-    std::filesystem::path stateFile;
-    double time = 0;
-};
-
-// The state file startFrom names (as the serial solver picks it); InputError when there is none.
-ParallelStart findParallelStart(const std::filesystem::path& caseDir, StartFrom from);
-
-// How many particles earlier runs removed: those of 0/ (when readable) beyond the start state's `count`.
-std::size_t removedBeforeThisRun(const std::filesystem::path& caseDir, std::size_t count);
-
-// The case directory's name, as the VTK files are named ("-case ." gives the working directory's name).
-std::string caseNameOf(const std::filesystem::path& caseDir);
 
 // computeDiagnostics of every rank's owned particles, summed (mass, momentum, energies) or min/max-ed over
 // the ranks with MPI_Allreduce. The sums are grouped by rank, so their last digits may differ from the

@@ -11,7 +11,7 @@
 namespace sph {
 
 struct ProbesSettings {
-    ProbesDict points;                 // pressureProbes and heightGauges, as readProbesDict gives them
+    ProbesDict points;                 // pressureProbes and heightGauges
     std::vector<WallPatch> wallProbes; // wallPressureProbes
     int wallProbeComponents = 0;       // 2 or 3: the components every wall probe's position and normal had
     std::vector<int> pressureProbeComponents; // per point probe: 2 or 3, checked against the case dimension

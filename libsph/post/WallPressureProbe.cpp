@@ -90,6 +90,14 @@ std::vector<std::vector<double>> centredMovingAverage(const std::vector<double>&
     for (std::size_t i = 1; i < times.size(); ++i)
         if (!(times[i] > times[i - 1]))
             throw Error("moving average: times must be increasing");
+    // The sums below index every row with the width of the row being averaged: a ragged table would read
+    // past the end of the shorter rows.
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        if (rows[i].size() != rows[0].size())
+            throw Error(
+                fmt::format("moving average: the row at time {} s has {} values but the row at time {} s "
+                            "has {}; every written time must give one value per probe",
+                            times[i], rows[i].size(), times[0], rows[0].size()));
     if (!(window > 0))
         return rows;
     std::vector<std::vector<double>> out(rows.size());

@@ -1,6 +1,7 @@
 #include "run/OutOfDomain.hpp"
 #include "core/Error.hpp"
 #include "io/TimeDirectories.hpp"
+#include "parallel/ParticleRecords.hpp"
 #include "particles/DomainCheck.hpp"
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -33,15 +34,9 @@ std::size_t removeFluidOutsideDomain(ParticleSet<D>& ps, CarriedState<D>& carrie
             continue;
         }
         if (j != i) {
-            for (int k = 0; k < D; ++k) {
-                ps.x[k][j] = ps.x[k][i];
-                ps.v[k][j] = ps.v[k][i];
-            }
-            ps.rho[j] = ps.rho[i];
-            ps.e[j] = ps.e[i];
-            ps.m[j] = ps.m[i];
-            ps.kind[j] = ps.kind[i];
-            ps.id[j] = ps.id[i];
+            // Through the record the decomposition migrates particles with, so that every ParticleSet field
+            // is listed in one place (packParticle / storeParticle) and none can be left behind here.
+            storeParticle(ps, j, packParticle(ps, i));
             if (withCarried)
                 carried.moveEntry(i, j);
         }

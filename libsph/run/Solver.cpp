@@ -9,6 +9,7 @@
 #include "run/CaseSetup.hpp"
 #include "run/FaultReport.hpp"
 #include "run/OutOfDomain.hpp"
+#include "run/SolverCommon.hpp"
 #include "run/StopSignal.hpp"
 #include <algorithm>
 #include <atomic>
@@ -30,26 +31,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct StartPoint {
-    fs::path stateFile;
-    double time;
-};
-
-StartPoint findStart(const fs::path& caseDir, StartFrom from) {
-    auto times = listTimeDirectories(caseDir);
-    if (times.empty())
-        throw InputError((caseDir / "system/controlDict").string(), 0, "startFrom",
-                         "no time directory with a state file in " + caseDir.string() +
-                             " (run sphSeed first)");
-    if (from == StartFrom::startTime) {
-        if (std::abs(times.front().time) > 1e-12)
-            throw InputError((caseDir / "system/controlDict").string(), 0, "startFrom",
-                             "startTime: there is no 0/ directory (run sphSeed first)");
-        return {times.front().path / kStateFileName, times.front().time};
-    }
-    return {times.back().path / kStateFileName, times.back().time};
-}
 
 std::string engineName(EngineChoice c) {
     return c == EngineChoice::cpu ? "cpu" : c == EngineChoice::cuda ? "cuda" : "auto";
@@ -80,7 +61,7 @@ template <int D> class TimeLoop {
         double setupSeconds = seconds(t0);
         fmt::print(log_, "Setup (dictionaries, state, engine start) = {:.3f} s\n\n", setupSeconds);
 
-        series_.emplace(opt_.caseDir / "VTK" / (caseName() + ".vtk.series"));
+        series_.emplace(opt_.caseDir / "VTK" / (caseName(opt_.caseDir) + ".vtk.series"));
         VtkSeries& series = *series_;
         if (ts.step == 0)
             writeVtkOnly(ps, ts, series); // the initial state, so ParaView shows t = 0 too
@@ -153,17 +134,9 @@ template <int D> class TimeLoop {
                 finishPendingWrite();
             lastGood_ = ps;
             lastGoodTs_ = ts;
-            double wall = seconds(loopStart);
-            double rate = advanceSeconds > 0 ? double(intervalSteps) * double(ps.size()) / advanceSeconds : 0;
-            double frac = (ts.time - simStart) / std::max(1e-300, cd.endTime - simStart);
-            double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
-            Diagnostics dg = computeDiagnostics(ps, settings_.params.g);
-            fmt::print(log_, "Time = {}\n", timeName(ts.time));
-            fmt::print(log_,
-                       "deltaT = {:.6g}  steps = {} (total {})  particle-steps/s = {:.4g}  ETA = {:.1f} s\n",
-                       ts.deltaT, intervalSteps, ts.step, rate, eta);
-            fmt::print(log_, "mass = {:.10g}  E = {:.8g} J  rho = [{:.6g}, {:.6g}]  |v|max = {:.4g} m/s\n",
-                       dg.fluidMass, dg.totalEnergy(), dg.minRho, dg.maxRho, dg.maxSpeed);
+            logWriteTime(log_, ts,
+                         {intervalSteps, ps.size(), advanceSeconds, simStart, cd.endTime, seconds(loopStart)},
+                         computeDiagnostics(ps, settings_.params.g));
             fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
                        std::round(seconds(t0)));
             log_.flush(); // log.sphFoam is followed with tail -f
@@ -196,22 +169,9 @@ template <int D> class TimeLoop {
     }
 
   private:
-    // The fluid count the out-of-domain limit refers to: that of the seeded 0/ state. A restart state may
-    // already lack particles removed earlier; boundary particles are never removed, so the difference in
-    // particle count to 0/ is the number removed before this run.
+    // The fluid count the out-of-domain limit refers to: that of the seeded 0/ state.
     void countInitialFluid(const ParticleSet<D>& ps) {
-        std::size_t before = 0;
-        std::error_code ec;
-        const fs::path zero = opt_.caseDir / "0" / kStateFileName;
-        if (fs::is_regular_file(zero, ec)) {
-            try {
-                StateHeader h = readStateHeader(zero);
-                if (h.count > ps.size())
-                    before = std::size_t(h.count - ps.size());
-            } catch (const std::exception&) {
-                // an unreadable 0/ does not stop a restart from a later time; count from the start state
-            }
-        }
+        const std::size_t before = removedBeforeThisRun(opt_.caseDir, ps.size());
         initialFluid_ = ps.countKind(ParticleKind::fluid) + before;
         removedTotal_ = before;
     }
@@ -262,43 +222,17 @@ template <int D> class TimeLoop {
     static double seconds(Clock::time_point a) {
         return std::chrono::duration<double>(Clock::now() - a).count();
     }
-    // "-case ." normalises to ".../name/", whose filename() is empty: take the last non-empty component.
-    std::string caseName() const {
-        fs::path p = fs::absolute(opt_.caseDir).lexically_normal();
-        return (p.filename().empty() ? p.parent_path().filename() : p.filename()).string();
-    }
-
     void banner(const ParticleSet<D>& ps, const TimeState& ts, const std::string& engine, EngineChoice choice,
                 const std::string& note) {
-        fmt::print(log_,
-                   "/*---------------------------------------------------------------------------*\\\n");
-        fmt::print(log_, "  sphFoam {}  (commit {})   weakly compressible SPH, {}D\n", SPHFOAM_VERSION,
-                   SPHFOAM_GIT_COMMIT, D);
-        fmt::print(log_,
-                   "\\*---------------------------------------------------------------------------*/\n");
-        fmt::print(log_, "Case       : {}\n", fs::absolute(opt_.caseDir).lexically_normal().string());
-        fmt::print(log_, "Start      : {} (time {} s, step {})\n", start_.stateFile.string(),
-                   timeName(ts.time), ts.step);
-        if (!note.empty())
-            fmt::print(log_, "{}", note);
+        logBannerHead(log_, D, false, opt_.caseDir, start_, ts, note);
         fmt::print(log_, "Engine     : {} (requested {})\n", engine, engineName(choice));
         fmt::print(log_, "Particles  : {} fluid, {} boundary, {} total\n", ps.countKind(ParticleKind::fluid),
                    ps.countKind(ParticleKind::boundary), ps.size());
-        const auto& p = settings_.params;
-        fmt::print(log_,
-                   "Physics    : h = {:.6g} m, radius = {:.6g} m, c0 = {:.6g} m/s, B = {:.6g} Pa, "
-                   "alpha = {}, beta = {}, XSPH eps = {}, LJ D = {:.6g} r0 = {:.6g}\n\n",
-                   p.kernel.h, p.kernel.radius, p.eos.c0, p.eos.B, p.alpha, p.beta, p.xsphEps, p.lj.D,
-                   p.lj.r0);
+        logPhysics(log_, settings_.params);
     }
 
-    std::string vtkName(const TimeState& ts) const { return fmt::format("{}_{}.vtk", caseName(), ts.step); }
-
     void writeVtkOnly(const ParticleSet<D>& ps, const TimeState& ts, VtkSeries& series) {
-        std::string name = vtkName(ts);
-        writeVtk<D>(opt_.caseDir / "VTK" / name, ps, settings_.params.eos, dicts_.control.writeFormat,
-                    ts.time);
-        series.add(name, ts.time);
+        writeVtkFrame<D>(opt_.caseDir, ps, settings_.params.eos, dicts_.control.writeFormat, ts, series);
     }
 
     void writeTime(const ParticleSet<D>& ps, const CarriedState<D>& carried, const TimeState& ts,

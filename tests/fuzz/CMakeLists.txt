@@ -9,9 +9,11 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # The readers under test are compiled again here with coverage instrumentation and the sanitizers, apart from
-# the sph library (which needs OpenMP and everything else): libsph/case/*.cpp plus the state file.
+# the sph library (which needs OpenMP and everything else): libsph/case/*.cpp, the probesDict reader and the
+# state file.
 file(GLOB FUZZ_READER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libsph/case/*.cpp)
-list(APPEND FUZZ_READER_SOURCES ${CMAKE_SOURCE_DIR}/libsph/io/StateFile.cpp ${CMAKE_SOURCE_DIR}/libsph/io/AtomicFile.cpp)
+list(APPEND FUZZ_READER_SOURCES ${CMAKE_SOURCE_DIR}/libsph/post/ProbesSettings.cpp
+     ${CMAKE_SOURCE_DIR}/libsph/io/StateFile.cpp ${CMAKE_SOURCE_DIR}/libsph/io/AtomicFile.cpp)
 set(SPHFOAM_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 add_library(sphFuzzReaders STATIC ${FUZZ_READER_SOURCES})

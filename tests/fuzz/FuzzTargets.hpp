@@ -7,6 +7,7 @@
 #include "case/CaseReaders.hpp"
 #include "core/Error.hpp"
 #include "io/StateFile.hpp"
+#include "post/ProbesSettings.hpp"
 
 #include <array>
 #include <cstdint>
@@ -35,7 +36,7 @@ inline const std::array<DictionaryTarget, 7>& dictionaryTargets() {
         {"constant", "g", [](const fs::path& c) { (void)readGravity(c); }},
         {"system", "controlDict", [](const fs::path& c) { (void)readControlDict(c); }},
         {"system", "sphSchemes", [](const fs::path& c) { (void)readSphSchemes(c); }},
-        {"system", "probesDict", [](const fs::path& c) { (void)readProbesDict(c); }},
+        {"system", "probesDict", [](const fs::path& c) { (void)readProbesSettings(c); }},
         {"system", "surgeFrontDict", [](const fs::path& c) { (void)readSurgeFrontDict(c); }},
     }};
     return t;

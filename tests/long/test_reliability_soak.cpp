@@ -107,7 +107,7 @@ hydrostatic:
     const State end = latest();
     EXPECT_EQ(end.ts.step, 2 * half);
     double eMin = 1e300, eMax = -1e300, eLateMin = 1e300, eLateMax = -1e300;
-    std::size_t times = 0;
+    std::size_t times = 0, lateTimes = 0;
     for (const auto& t : listTimeDirectories(dir_)) {
         State s;
         ASSERT_NO_THROW(s = read(t.path / kStateFileName)) << t.path;
@@ -119,19 +119,26 @@ hydrostatic:
         if (s.ts.time >= 10) { // settled: the surge has died out
             eLateMin = std::min(eLateMin, e);
             eLateMax = std::max(eLateMax, e);
+            ++lateTimes;
         }
         ++times;
     }
     std::printf(
         "soak: %zu fluid + %zu boundary particles, %ld steps to t = %.3f s in %.1f s wall, %zu time "
-        "directories; total energy in [%.6g, %.6g] J/m (initial %.6g), from t = 10 s on in [%.6g, %.6g]; "
+        "directories; total energy in [%.6g, %.6g] J/m (initial %.6g), from t = 10 s on (%zu times) in "
+        "[%.6g, %.6g]; "
         "RSS %ld kB after the first half, %ld kB after the second\n",
         initial.ps.countKind(ParticleKind::fluid), initial.ps.countKind(ParticleKind::boundary), end.ts.step,
-        end.ts.time, wall, times, eMin, eMax, e0, eLateMin, eLateMax, rssFirst, rssSecond);
+        end.ts.time, wall, times, eMin, eMax, e0, lateTimes, eLateMin, eLateMax, rssFirst, rssSecond);
     EXPECT_GT(times, 10u);
     EXPECT_LT(eMax, e0 + 0.1 * scale) << "energy grew by more than 10 %";
     EXPECT_GT(eMin, e0 - 0.1 * scale) << "energy fell by more than 10 %";
+    // Without two settled samples the drift bound below would hold whatever the energy did.
+    ASSERT_GE(lateTimes, 2u) << "fewer than two written times at t >= 10 s (end time " << end.ts.time
+                             << " s)";
     EXPECT_LT(eLateMax - eLateMin, 1e-3 * scale) << "energy drifts after the flow has settled";
-    if (rssFirst > 0 && rssSecond > 0)
-        EXPECT_LT(rssSecond - rssFirst, 20 * 1024) << "memory grew by > 20 MB";
+    // An unreadable resident set size would skip the memory check; this test runs on Linux only.
+    ASSERT_GT(rssFirst, 0) << "VmRSS not found in /proc/self/status";
+    ASSERT_GT(rssSecond, 0) << "VmRSS not found in /proc/self/status";
+    EXPECT_LT(rssSecond - rssFirst, 20 * 1024) << "memory grew by > 20 MB";
 }

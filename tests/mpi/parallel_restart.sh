@@ -3,6 +3,8 @@
 #  1. tests/data/damBreak2DParallel run serially to 0.6 s, and in parallel: 3 ranks (simple) to 0.4 s, then a
 #     restart on 2 ranks (balanced) from that 3-rank output to 0.6 s. Every state file, VTK file and the
 #     .vtk.series index must equal the serial run's byte for byte.
+#     The same for leapfrog (carried rates in the state file, read by rank 0 alone), and leapfrog on 3 slabs
+#     along y, the top one empty, to 0.4 s.
 #  2. tests/data/damBreak3DSmall, 60 steps on 2 ranks (balanced along y) against the serial run (3D).
 #  3. numberOfSubdomains different from mpirun -np: exit 1, the message once, nothing written.
 #  4. a numerical fault on 2 ranks: exit 1, the message once, postProcessing/fault/<time>/ written.
@@ -54,6 +56,40 @@ sed 's/serial_/par_/g' "$work/serial/VTK/serial.vtk.series" > "$work/expected.se
 same "$work/expected.series" "$work/par/VTK/par.vtk.series"
 echo "parallel_restart: 2D: serial = 3 ranks to 0.4 s + restart on 2 ranks (balanced) to 0.6 s, byte for byte" \
     "(4 state files, $n VTK files, the series)"
+
+# 1b. the same with leapfrog, whose carried rates (and their stable step) travel through the 3-rank state
+#     file into the 2-rank restart: ranks 1 and 2 read no particles, so they hold no carried rates
+cp -r "$src/tests/data/damBreak2DParallel" "$work/lfserial"
+setkey "$work/lfserial/system/sphSchemes" integrator leapfrog
+cp -r "$work/serial/0" "$work/lfserial/"
+cp -r "$work/lfserial" "$work/lfpar"
+"$bin/sphFoam" -case "$work/lfserial" > "$work/lfserial/log.sphFoam" || fail "serial leapfrog sphFoam failed"
+setkey "$work/lfpar/system/decomposeParDict" numberOfSubdomains 3
+setkey "$work/lfpar/system/controlDict" endTime 0.4
+parallel 3 "$work/lfpar"
+setkey "$work/lfpar/system/decomposeParDict" numberOfSubdomains 2
+setkey "$work/lfpar/system/decomposeParDict" method balanced
+printf 'balancedCoeffs:\n  rebalanceInterval: 100   # -, steps between moves of the bounds\n' >> "$work/lfpar/system/decomposeParDict"
+setkey "$work/lfpar/system/controlDict" endTime 0.6
+setkey "$work/lfpar/system/controlDict" startFrom latestTime
+parallel 2 "$work/lfpar"
+grep -q "^Start      : .*0.4/particles" "$work/lfpar/log.sphFoam.np2" || fail "the leapfrog run did not restart from 0.4"
+grep -q "bounds moved [1-9]" "$work/lfpar/log.sphFoam.np2" || fail "balanced did not move its bounds (leapfrog)"
+for t in 0.2 0.4 0.6; do same "$work/lfserial/$t/particles" "$work/lfpar/$t/particles"; done
+echo "parallel_restart: 2D leapfrog: serial = 3 ranks to 0.4 s + restart on 2 ranks (balanced) to 0.6 s, byte for byte"
+
+# 1c. leapfrog on 3 slabs along y (simple): the top one (y > 15.7 m) owns no particle, yet takes part in every
+#     collective call of the others (a rank out of step with them hangs or reads garbage: hence the timeout)
+cp -r "$work/lfserial" "$work/lfy"
+rm -rf "$work/lfy/0."* "$work/lfy/VTK" "$work/lfy/log."*
+setkey "$work/lfy/system/decomposeParDict" numberOfSubdomains 3
+setkey "$work/lfy/system/decomposeParDict" axis y
+setkey "$work/lfy/system/controlDict" endTime 0.4
+"$mpirun" --oversubscribe -np 3 timeout -s KILL 300 "$bin/sphFoam" -case "$work/lfy" -parallel > "$work/lfy/log.sphFoam.np3" 2>&1 ||
+    { tail -n 30 "$work/lfy/log.sphFoam.np3"; fail "leapfrog on 3 slabs along y (the top one empty) failed"; }
+grep -q "particles \[[0-9]*, [0-9]*, 0\]" "$work/lfy/log.sphFoam.np3" || fail "the top slab along y is not empty"
+for t in 0.2 0.4; do same "$work/lfserial/$t/particles" "$work/lfy/$t/particles"; done
+echo "parallel_restart: 2D leapfrog on 3 slabs along y, the top one empty: serial to 0.4 s, byte for byte"
 
 # 2. 3D, balanced along y, 60 steps
 cp -r "$src/tests/data/damBreak3DSmall" "$work/s3"

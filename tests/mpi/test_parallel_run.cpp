@@ -56,6 +56,61 @@ TEST(ParallelRun, Leapfrog500StepsBitIdenticalToSerial) {
     expectMatchesSerial(IntegratorType::leapfrog, "leapfrog");
 }
 
+TEST(ParallelRun, LeapfrogWithAnEmptyRankBitIdenticalToSerial) {
+    // Slabs along y, the last one above everything (the tank walls end at y = 12 m): that rank owns no
+    // particle, yet must make the same collective calls as the others at every step (rates, step, fault).
+    const Communicator comm;
+    SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());
+    c.settings.integrator = IntegratorType::leapfrog;
+    SlabBounds b = equalWidthSlabs(comm.size() - 1, 1, -1, 13);
+    b.cuts.push_back(20);
+    b.cutIds.push_back(SlabBounds::kWholePlane);
+    constexpr long steps = 200;
+    const DecomposedRun<2> run = runDecomposed(c, c.settings, b, steps, 20);
+    ASSERT_FALSE(run.fault);
+    EXPECT_EQ(comm.max(comm.rank() == comm.size() - 1 ? double(run.owned.size()) : 0.0), 0.0);
+    if (comm.rank() != 0)
+        return;
+    const ParticleSet<2> serial = runSerial(c, c.settings, steps);
+    ASSERT_EQ(run.all.size(), serial.size());
+    const auto d = compareBitwise(run.all, serial);
+    std::cout << "[ leapfrog, empty rank ] " << comm.size() << " ranks along y, " << steps
+              << " steps: " << d.differing << " particles differ from the serial run\n";
+    EXPECT_EQ(d.differing, 0u);
+}
+
+// The carried stable step is the min over the ranks that hold rates: a rank without (one that read no state
+// file, or owns no particle) has the default 0, which must not win, or the next step is 0 s.
+TEST(ParallelCarried, StableStepIsTheMinOverRanksHoldingRates) {
+    const Communicator comm;
+    SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());
+    ParticleSet<2> ps;
+    CarriedState<2> carried;
+    if (comm.rank() == 0) { // as sphFoam -parallel restarts: rank 0 read the whole state file
+        ps = c.particles;
+        carried.resize(ps.size());
+        carried.stableDeltaT = 2.5e-3;
+    }
+    SlabBounds b = equalWidthSlabs(comm.size() - 1, 1, -1, 13); // the last rank gets no particle
+    b.cuts.push_back(20);
+    b.cutIds.push_back(SlabBounds::kWholePlane);
+    DomainExchange<2> ex(comm, b, interactionRadius(c.settings.params));
+    ex.migrate(ps, &carried);
+    EXPECT_EQ(carried.stableDeltaT, 2.5e-3) << "after migrate, rank " << comm.rank();
+    if (comm.rank() == comm.size() - 1) {
+        EXPECT_TRUE(carried.empty());
+        carried = CarriedState<2>(); // as the engine of an empty rank may export: nothing, stableDeltaT 0
+    } else if (comm.rank() == 0) {
+        carried.stableDeltaT = 1.5e-3;
+    }
+    CarriedState<2> all;
+    ex.gather(ps, &carried, &all);
+    if (comm.rank() == 0) {
+        EXPECT_EQ(all.size(), c.particles.size());
+        EXPECT_EQ(all.stableDeltaT, 1.5e-3);
+    }
+}
+
 TEST(ParallelRun, MigrationNeitherLosesNorDuplicatesParticles) {
     const Communicator comm;
     const Runs& r = runsFor(IntegratorType::predictorCorrector);

@@ -2,6 +2,7 @@
 // "file:line: key: what" InputError pointing at the right place.
 #include "case/CaseReaders.hpp"
 #include "case/Dictionary.hpp"
+#include "post/ProbesSettings.hpp"
 #include "test_dictionaries_support.hpp"
 
 namespace sph {
@@ -269,7 +270,7 @@ TEST(Dictionaries, GravityNeedsThreeComponents) {
 TEST(Dictionaries, MissingFile) {
     ScratchCase sc;
     std::filesystem::remove(sc.file("system/probesDict"));
-    const auto c = test::catchInputError([&] { readProbesDict(sc.dir()); });
+    const auto c = test::catchInputError([&] { readProbesSettings(sc.dir()); });
     ASSERT_TRUE(c.thrown);
     EXPECT_EQ(c.file, (sc.dir() / "system" / "probesDict").string());
     EXPECT_EQ(c.line, 0);

@@ -1,6 +1,7 @@
 // seedDict, probesDict and surgeFrontDict: geometry in 2D and 3D and the checks that keep the seeder from
 // producing nonsense (or running out of memory) from a slip in the input.
 #include "case/CaseReaders.hpp"
+#include "post/ProbesSettings.hpp"
 #include "test_dictionaries_support.hpp"
 
 namespace sph {
@@ -173,42 +174,56 @@ TEST(SeedDict, NestedDuplicateAndUnknownKeys) {
 }
 
 TEST(ProbesDict, ReadsDamBreakObstacle) {
-    const ProbesDict p = readProbesDict(test::goodCase());
+    const ProbesSettings s = readProbesSettings(test::goodCase());
     const std::vector<Point3> probes{{19.75, 0.5, 0}, {31.75, 0.5, 0}, {2.0, 0.25, 0}};
-    EXPECT_EQ(p.pressureProbes, probes);
-    EXPECT_EQ(p.gaugeX, (std::vector<double>{4.0, 12.0, 28.0}));
-    EXPECT_TRUE(p.gauges.empty());
+    EXPECT_EQ(s.points.pressureProbes, probes);
+    EXPECT_EQ(s.pressureProbeComponents, (std::vector<int>{2, 2, 2}));
+    EXPECT_EQ(s.points.gaugeX, (std::vector<double>{4.0, 12.0, 28.0}));
+    EXPECT_TRUE(s.points.gauges.empty());
+    // The keys this case leaves out take their documented defaults.
+    EXPECT_TRUE(s.wallProbes.empty());
+    EXPECT_EQ(s.timeWindow, 0.0);
+    EXPECT_EQ(s.heightMethod, GaugeMethod::highestCrossing);
 }
 
 TEST(ProbesDict, ThreeDimensionalAndEmpty) {
     ScratchCase sc;
     sc.write(kProbes, "pressureProbes:\n  - [1, 2, 3]\nheightGauges: [[1, 2], [3, 4]]\n");
-    const ProbesDict p = readProbesDict(sc.dir());
-    EXPECT_EQ(p.pressureProbes, (std::vector<Point3>{{1, 2, 3}}));
-    EXPECT_TRUE(p.gaugeX.empty());
-    EXPECT_EQ(p.gauges, (std::vector<Point3>{{1, 0, 2}, {3, 0, 4}}));
+    const ProbesSettings s = readProbesSettings(sc.dir());
+    EXPECT_EQ(s.points.pressureProbes, (std::vector<Point3>{{1, 2, 3}}));
+    EXPECT_EQ(s.pressureProbeComponents, (std::vector<int>{3}));
+    EXPECT_TRUE(s.points.gaugeX.empty());
+    EXPECT_EQ(s.points.gauges, (std::vector<Point3>{{1, 0, 2}, {3, 0, 4}}));
 
     sc.write(kProbes, "# nothing to probe\n");
-    const ProbesDict empty = readProbesDict(sc.dir());
-    EXPECT_TRUE(empty.pressureProbes.empty());
-    EXPECT_TRUE(empty.gaugeX.empty());
-    EXPECT_TRUE(empty.gauges.empty());
+    const ProbesSettings empty = readProbesSettings(sc.dir());
+    EXPECT_TRUE(empty.points.pressureProbes.empty());
+    EXPECT_TRUE(empty.pressureProbeComponents.empty());
+    EXPECT_TRUE(empty.points.gaugeX.empty());
+    EXPECT_TRUE(empty.points.gauges.empty());
+    EXPECT_TRUE(empty.wallProbes.empty());
 }
 
 TEST(ProbesDict, BadEntries) {
     ScratchCase sc;
     sc.write(kProbes, "pressureProbes:\n  - [1, 2]\n  - [1, 2, 3, 4]\n");
-    EXPECT_INPUT_ERROR(readProbesDict(sc.dir()), kProbes, 3, "pressureProbes[1]",
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "pressureProbes[1]",
                        "expected 2 or 3 components, got 4");
     sc.write(kProbes, "heightGauges:\n  - 4.0\n  - [1, 2]\n");
-    EXPECT_INPUT_ERROR(readProbesDict(sc.dir()), kProbes, 3, "heightGauges[1]", "mixes x positions");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "heightGauges[1]", "mixes x positions");
+    sc.write(kProbes, "heightGauges:\n  - [1, 2]\n  - 4.0\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 3, "heightGauges[1]", "mixes x positions");
     sc.write(kProbes, "heightGauges:\n  - [1, 2, 3]\n");
-    EXPECT_INPUT_ERROR(readProbesDict(sc.dir()), kProbes, 2, "heightGauges[0]", "expected 2 components");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 2, "heightGauges[0]", "expected 2 components");
     sc.write(kProbes, "heightGauges:\n  - four\n");
-    EXPECT_INPUT_ERROR(readProbesDict(sc.dir()), kProbes, 2, "heightGauges[0]",
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 2, "heightGauges[0]",
                        "expected a number, got 'four'");
     sc.write(kProbes, "heightGauges: 4.0\n");
-    EXPECT_INPUT_ERROR(readProbesDict(sc.dir()), kProbes, 1, "heightGauges", "expected a list, got '4.0'");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 1, "heightGauges",
+                       "expected a list, got '4.0'");
+    sc.write(kProbes, "heightGauges: [4.0]\nhieghtMethod: floorConnected\n");
+    EXPECT_INPUT_ERROR(readProbesSettings(sc.dir()), kProbes, 2, "hieghtMethod",
+                       "did you mean 'heightMethod'?");
 }
 
 TEST(SurgeFrontDict, ReadsAndChecks) {

@@ -167,6 +167,25 @@ TEST(MovingAverage, CentredWindow) {
     EXPECT_THROW(centredMovingAverage(t, rows, 0.4), Error);
 }
 
+// A row shorter or longer than the others (a probe missing at one time) is an error, with or without a
+// window, not a read past the end of the row.
+TEST(MovingAverage, RaggedRowsAreAnError) {
+    const std::vector<double> t{0.0, 0.1, 0.2};
+    for (const std::vector<std::vector<double>>& rows :
+         {std::vector<std::vector<double>>{{1, 2}, {3}, {5, 6}},
+          std::vector<std::vector<double>>{{1}, {3, 4}, {5}}})
+        for (const double window : {0.0, 0.4}) {
+            try {
+                (void)centredMovingAverage(t, rows, window);
+                ADD_FAILURE() << "ragged rows accepted, window " << window;
+            } catch (const Error& e) {
+                EXPECT_NE(std::string(e.what()).find("the row at time 0.1 s has"), std::string::npos)
+                    << e.what();
+            }
+        }
+    EXPECT_NO_THROW(centredMovingAverage(t, {{1, 2}, {3, 4}, {5, 6}}, 0.4));
+}
+
 // A splash sheet above an air gap: the floor-connected gauge reads the water's depth, the highest-crossing
 // gauge the top of the sheet.
 TEST(HeightGauge, FloorConnectedIgnoresSheetAboveGap) {

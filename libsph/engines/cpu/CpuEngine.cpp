@@ -12,6 +12,7 @@ template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {}
 template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
     ps_ = ps;
     ts_ = ts;
+    owned_ = ps.size();
     fluid_.clear();
     dynBound_.clear();
     const bool dynamic = s_.params.boundary == BoundaryType::dynamic;
@@ -165,12 +166,24 @@ template <int D> double CpuEngine<D>::minParticleDt(const std::vector<R>& r) con
 }
 
 template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) {
+    if (!s_.adjustTimeStep) { // before the loop over the fluid below, which a fixed step does not need
+        importedDtPending_ = false;
+        return s_.deltaT;
+    }
     // Imported rates have no maxMu: their stable step came with them (the one the exporting run would use).
     const double dt = importedDtPending_ ? importedDtMin_ : minParticleDt(r);
     importedDtPending_ = false;
-    if (!s_.adjustTimeStep) return s_.deltaT;
     const double step = std::min(s_.maxCo * dt, s_.maxDeltaT);
     return halo_ ? halo_->globalMinDeltaT(step) : step;
+}
+
+// Whether the step starting now needs a rate evaluation first. -parallel, leapfrog: after setState and
+// importCarried a rank that owns no particle got no rates, so it cannot tell whether the others kept theirs;
+// the ranks decide together (it votes no), or it would evaluate (exchanging the halo) while the others reduce
+// the step size. Later steps agree by themselves (leapfrog keeps its rates, the others never do).
+template <int D> bool CpuEngine<D>::ratesToEvaluate(bool firstStepOfAdvance) {
+    if (!halo_ || !carriesStateBetweenSteps() || !firstStepOfAdvance) return !ratesValid_;
+    return halo_->anyRank(!ratesValid_ && owned_ > 0);
 }
 
 // Also the symplectic scheme: the same two evaluations and start-of-step copy, other update functions.
@@ -241,10 +254,8 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
     AdvanceResult res;
     const double tiny = 1e-12 * std::max(1.0, std::abs(tTarget));
     while (res.steps < maxSteps && ts_.time < tTarget - tiny) {
-        if (!ratesValid_) {
-            evaluateRates(rates_);
-            ratesValid_ = true;
-        }
+        if (ratesToEvaluate(res.steps == 0)) evaluateRates(rates_);
+        ratesValid_ = true; // evaluated now, or every rank that owns particles kept valid ones
         double dt = stableDeltaT(rates_);
         if (!(dt >= s_.minDeltaT)) {
             res.fault = true;
@@ -264,7 +275,7 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
         ts_.deltaT = dt;
         ++res.steps;
         bool ok = checkState(res);
-        if (halo_ && halo_->anyFault(!ok) && ok) { // every rank stops at the same step
+        if (halo_ && halo_->anyRank(!ok) && ok) { // every rank stops at the same step
             res.fault = true;
             res.faultMessage = kFaultOnAnotherRank;
             ok = false;

@@ -32,6 +32,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     void evaluateRates(std::vector<R>& out);
     double minParticleDt(const std::vector<R>& r) const;
     double stableDeltaT(const std::vector<R>& r);
+    bool ratesToEvaluate(bool firstStepOfAdvance);
     bool checkState(AdvanceResult& res) const;
     void stepPredictorCorrector(double dt);
     void stepLeapfrog(double dt);
@@ -39,6 +40,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     EngineSettings<D> s_;
     ParticleSet<D> ps_;
     TimeState ts_;
+    std::size_t owned_ = 0; // the particles setState gave (-parallel: the halo follows them in ps_)
     std::vector<std::uint32_t> fluid_; // indices of fluid particles (boundaries are fixed)
     std::vector<std::uint32_t> dynBound_; // DBC: indices of boundary particles, whose density is integrated
     template <class Step> void advanceBoundaryDensity(Step&& step); // DBC: step(i) -> K, density only kept
