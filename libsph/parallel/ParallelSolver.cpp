@@ -116,23 +116,11 @@ template <int D> class ParallelTimeLoop {
             lastGood_ = std::move(all);
             lastGoodTs_ = ts;
             logWrite(ps, ts, intervalSteps, advanceSeconds, simStart, loopStart, t0);
-            if (tooMany) {
-                fmt::print(log_,
-                           "--> {} of {} initial fluid particles have left the domain (limit "
-                           "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
-                           removedTotal_, initialFluid_, cd.maxOutOfDomainFraction, timeName(ts.time));
-                throw CollectiveError(fmt::format(
-                    "{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
-                    "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
-                    removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
-                    cd.maxOutOfDomainFraction, timeName(ts.time)));
-            }
+            if (tooMany)
+                throw CollectiveError(logOutOfDomainLimit(log_, removedTotal_, initialFluid_,
+                                                          cd.maxOutOfDomainFraction, ts.time));
             if (sig != 0) {
-                fmt::print(log_,
-                           "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
-                           "latestTime.\n\n",
-                           signalName(sig), timeName(ts.time), ts.step,
-                           interrupted ? " before the next write time" : "");
+                logSignalStop(log_, sig, ts, interrupted);
                 break;
             }
             redistribute(ps, carried, ts);

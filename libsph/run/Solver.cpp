@@ -140,23 +140,11 @@ template <int D> class TimeLoop {
             fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
                        std::round(seconds(t0)));
             log_.flush(); // log.sphFoam is followed with tail -f
-            if (tooMany) {
-                fmt::print(log_,
-                           "--> {} of {} initial fluid particles have left the domain (limit "
-                           "maxOutOfDomainFraction = {}); wrote time {} and stopped\n\n",
-                           removedTotal_, initialFluid_, cd.maxOutOfDomainFraction, timeName(ts.time));
-                throw Error(fmt::format(
-                    "{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
-                    "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
-                    removedTotal_, initialFluid_, 100.0 * double(removedTotal_) / double(initialFluid_),
-                    cd.maxOutOfDomainFraction, timeName(ts.time)));
-            }
+            if (tooMany)
+                throw Error(logOutOfDomainLimit(log_, removedTotal_, initialFluid_, cd.maxOutOfDomainFraction,
+                                                ts.time));
             if (sig != 0) {
-                fmt::print(log_,
-                           "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom "
-                           "latestTime.\n\n",
-                           signalName(sig), timeName(ts.time), ts.step,
-                           interrupted ? " before the next write time" : "");
+                logSignalStop(log_, sig, ts, interrupted);
                 break;
             }
         }

@@ -1,6 +1,7 @@
 #include "run/SolverCommon.hpp"
 #include "io/StateFile.hpp"
 #include "io/TimeDirectories.hpp"
+#include "run/StopSignal.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -89,6 +90,25 @@ template void writeVtkFrame<2>(const fs::path&, const ParticleSet<2>&, const Tai
                                const TimeState&, VtkSeries&);
 template void writeVtkFrame<3>(const fs::path&, const ParticleSet<3>&, const TaitParams<double>&, WriteFormat,
                                const TimeState&, VtkSeries&);
+std::string logOutOfDomainLimit(std::ostream& log, std::size_t removed, std::size_t initialFluid,
+                                double maxFraction, double time) {
+    fmt::print(
+        log,
+        "--> {} of {} initial fluid particles have left the domain (limit maxOutOfDomainFraction = {}); "
+        "wrote time {} and stopped\n\n",
+        removed, initialFluid, maxFraction, timeName(time));
+    return fmt::format("{} of {} initial fluid particles ({:.3g} %) have left the domain, more than "
+                       "maxOutOfDomainFraction = {} allows; the state at time {} s was written",
+                       removed, initialFluid, 100.0 * double(removed) / double(initialFluid), maxFraction,
+                       timeName(time));
+}
+
+void logSignalStop(std::ostream& log, int sig, const TimeState& ts, bool interrupted) {
+    fmt::print(
+        log, "--> {} received: wrote time {} (step {}){}; stopping. Continue with startFrom latestTime.\n\n",
+        signalName(sig), timeName(ts.time), ts.step, interrupted ? " before the next write time" : "");
+}
+
 template void logPhysics<2>(std::ostream&, const SphParams<2, double>&);
 template void logPhysics<3>(std::ostream&, const SphParams<3, double>&);
 

@@ -53,4 +53,11 @@ struct WriteProgress {
 // The lines logged at a write time: time, step and speed, then the global diagnostics.
 void logWriteTime(std::ostream& log, const TimeState& ts, const WriteProgress& p, const Diagnostics& dg);
 
+// Logs that more fluid particles have left the domain than maxOutOfDomainFraction allows (the state at
+// `time` has been written) and returns the message of the error that ends the run.
+std::string logOutOfDomainLimit(std::ostream& log, std::size_t removed, std::size_t initialFluid,
+                                double maxFraction, double time);
+// Logs the stop after SIGINT/SIGTERM at the written time ts (interrupted: before the next write time).
+void logSignalStop(std::ostream& log, int sig, const TimeState& ts, bool interrupted);
+
 } // namespace sph
