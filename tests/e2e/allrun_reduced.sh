@@ -24,17 +24,7 @@ for app in applications/sphSeed applications/sphFoam utilities/surgeFront utilit
 done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_allrun_reduced.XXXXXX")
-failures=0
-cleanup() {
-    if [[ "${SPHFOAM_KEEP_E2E:-0}" == 1 || $failures -ne 0 ]]; then
-        echo "work directory kept: $work"
-    else
-        rm -rf "$work"
-    fi
-}
-trap cleanup EXIT
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 check() { # check "description" command...
     local what=$1
     shift

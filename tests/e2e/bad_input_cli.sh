@@ -21,17 +21,7 @@ for app in "$sphSeed" "$sphFoam"; do
 done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_bad_input.XXXXXX")
-failures=0
-cleanup() {
-    if [[ "${SPHFOAM_KEEP_E2E:-0}" == 1 || $failures -ne 0 ]]; then
-        echo "work directory kept: $work"
-    else
-        rm -rf "$work"
-    fi
-}
-trap cleanup EXIT
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 
 # Every file and directory of a case with its checksum: equal before and after means untouched.
 snapshot() { (cd "$1" && find . -printf '%y %p %s %T@\n' | sort && find . -type f -print0 | sort -z | xargs -0 md5sum); }

@@ -22,17 +22,7 @@ for app in "$sphSeed" "$sphFoam" "$probes"; do
 done
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_kill9.XXXXXX")
-failures=0
-cleanup() {
-    if [[ "${SPHFOAM_KEEP_E2E:-0}" == 1 || $failures -ne 0 ]]; then
-        echo "work directory kept: $work"
-    else
-        rm -rf "$work"
-    fi
-}
-trap cleanup EXIT
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 
 latest_time() {
     (cd "$1" && for d in *; do [[ -f "$d/particles" && "$d" =~ ^[0-9.e+-]+$ ]] && echo "$d"; done) | sort -g | tail -1
