@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# One call on the GPU machine that does, in order of importance and inside one deadline, what a session needs
+# verified there: build (sm_90 + PTX), the GPU tests, compute-sanitizer over the GPU tests, then the GPU
+# validation runs (damBreakWallPressure, the damBreak2D resolution study, damBreak3D) and optionally benchmark
+# stages. Everything under $OUT is packed into $OUT/all.tgz at the end, also when the deadline cuts it short.
+# Usage: bash bench/gpu_all.sh [seconds] [extra gpu_run.sh stages...]   (default 560 s, no extra stages)
+# Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution
+set -u -o pipefail
+OUTDIR=${OUT:-$PWD/gpu-out}
+mkdir -p "$OUTDIR"
+limit=${1:-560}
+shift || true
+EXTRA="$*"
+pack() { (cd "$OUTDIR" && tar czf all.tgz --exclude all.tgz . 2> /dev/null && find . -mindepth 1 ! -name all.tgz -delete); }
+trap pack EXIT
+start=$(date +%s)
+left() { echo $((limit - ($(date +%s) - start))); }
+log() { echo "=== $* ($(date +%T), $(left) s left)"; }
+# gpu_run.sh packs its own logs into gpu-logs.tgz; keep them under $OUT/gpurun.
+mkdir -p "$OUTDIR/gpurun"
+OUT="$OUTDIR/gpurun" timeout "$(left)" bash bench/gpu_run.sh build tests sanitize
+export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
+targets="sphSeed sphFoam $(sed -nE 's/^ *sphfoam_app\(([A-Za-z0-9_]+) .*/\1/p' utilities/CMakeLists.txt | tr '\n' ' ')"
+log build utilities
+timeout "$(left)" cmake --build build-gpu -j"$(nproc)" --target $targets > "$OUTDIR/build-utilities.log" 2>&1 || tail -5 "$OUTDIR/build-utilities.log"
+run_stage() { # name, command...
+    local name=$1; shift
+    local t=$(left)
+    ((t > 20)) || { echo "skipped $name: deadline"; return; }
+    log "$name"
+    timeout "$((t - 10))" "$@" > "$OUTDIR/$name.log" 2>&1
+    echo "$name rc=$?"; tail -15 "$OUTDIR/$name.log"
+}
+run_stage wallPressure validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation" -report "$OUTDIR/validation" damBreakWallPressure
+run_stage resolution validation/resolutionStudy -nobuild -light -engine cuda -work "$OUTDIR/resolution" -report "$OUTDIR/resolution" 25 50 100
+run_stage damBreak3D validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation3d" -report "$OUTDIR/validation3d" damBreak3D
+for s in $EXTRA; do
+    run_stage "bench-$s" bash -c "OUT=$OUTDIR/bench-$s bash bench/gpu_run.sh $s"
+done
+log done
