@@ -18,7 +18,7 @@ log() { echo "=== $* ($(date +%T))"; }
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUTDIR/gpu.txt"
 log build
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUTDIR/configure.log" 2>&1 || { tail -20 "$OUTDIR/configure.log"; exit 1; }
-utils=$(sed -nE "s/^ *sphfoam_app\(([A-Za-z0-9_]+) .*/\1/p" utilities/CMakeLists.txt | tr "\n" " ")
+utils=$(bash bench/utilityTargets.sh "$B")
 cmake --build "$B" -j"$(nproc)" --target sph sphSeed sphFoam sphGpuTests $utils > "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -20; exit 1; }
 cuobjdump --list-elf "$B/libsph/libsph.so" | head -2
 log gpu tests

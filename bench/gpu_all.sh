@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine that does, in order of importance and inside one deadline, what a session needs
 # verified there: build (sm_90 + PTX), the GPU tests, compute-sanitizer over the GPU tests, then the GPU
-# validation runs (damBreakWallPressure, the damBreak2D resolution study, damBreak3D) and optionally benchmark
+# validation runs (damBreakWallPressure and hydrostaticTank, the damBreak2D resolution study, damBreak3D) and optionally benchmark
 # stages. Everything under $OUT is packed into $OUT/all.tgz at the end, also when the deadline cuts it short.
 # Usage: bash bench/gpu_all.sh [seconds] [extra gpu_run.sh stages...]   (default 560 s, no extra stages)
 # Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution
@@ -11,7 +11,7 @@ mkdir -p "$OUTDIR"
 limit=${1:-560}
 shift || true
 EXTRA="$*"
-pack() { (cd "$OUTDIR" && tar czf all.tgz --exclude all.tgz . 2> /dev/null && find . -mindepth 1 ! -name all.tgz -delete); }
+pack() { (cd "$OUTDIR" && { tar czf all.tgz --exclude all.tgz . 2> /dev/null; find . -mindepth 1 ! -name all.tgz -delete; }); }
 trap pack EXIT
 start=$(date +%s)
 left() { echo $((limit - ($(date +%s) - start))); }
@@ -20,7 +20,7 @@ log() { echo "=== $* ($(date +%T), $(left) s left)"; }
 mkdir -p "$OUTDIR/gpurun"
 OUT="$OUTDIR/gpurun" timeout "$(left)" bash bench/gpu_run.sh build tests sanitize
 export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
-targets="sphSeed sphFoam $(sed -nE 's/^ *sphfoam_app\(([A-Za-z0-9_]+) .*/\1/p' utilities/CMakeLists.txt | tr '\n' ' ')"
+targets="sphSeed sphFoam $(bash bench/utilityTargets.sh build-gpu)"
 log build utilities
 timeout "$(left)" cmake --build build-gpu -j"$(nproc)" --target $targets > "$OUTDIR/build-utilities.log" 2>&1 || tail -5 "$OUTDIR/build-utilities.log"
 run_stage() { # name, command...
@@ -31,9 +31,20 @@ run_stage() { # name, command...
     timeout "$((t - 10))" "$@" > "$OUTDIR/$name.log" 2>&1
     echo "$name rc=$?"; tail -15 "$OUTDIR/$name.log"
 }
-run_stage wallPressure validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation" -report "$OUTDIR/validation" damBreakWallPressure
-run_stage resolution validation/resolutionStudy -nobuild -light -engine cuda -work "$OUTDIR/resolution" -report "$OUTDIR/resolution" 25 50 100
-run_stage damBreak3D validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation3d" -report "$OUTDIR/validation3d" damBreak3D
+# CASES2D / CASES3D choose the validation runs (default: the cases as committed and the resolution study).
+# A name <case>-mdbc runs a copy of cases/<case> with boundaryForce type mdbc in place of dynamic (made here,
+# on the machine's copy of the tree), to compare the two wall models at the GPU resolutions.
+for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; do
+    [[ $c == *-mdbc && ! -d cases/$c ]] || continue
+    cp -a "cases/${c%-mdbc}" "cases/$c"
+    sed -i -E 's/^  type: dynamic( .*)?$/  type: mdbc                     # mDBC (English et al. 2022): variant made by bench\/gpu_all.sh/' "cases/$c/system/sphSchemes"
+    grep -q "type: mdbc" "cases/$c/system/sphSchemes" || echo "WARNING: $c: no boundaryForce type dynamic to replace"
+done
+# shellcheck disable=SC2086
+run_stage validation2d validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation" -report "$OUTDIR/validation" ${CASES2D-damBreakWallPressure hydrostaticTank}
+[[ ${RESOLUTIONS-25 50 100} ]] && run_stage resolution validation/resolutionStudy -nobuild -light -engine cuda -work "$OUTDIR/resolution" -report "$OUTDIR/resolution" ${RESOLUTIONS-25 50 100}
+# shellcheck disable=SC2086
+[[ ${CASES3D-damBreak3D} ]] && run_stage damBreak3D validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation3d" -report "$OUTDIR/validation3d" ${CASES3D-damBreak3D}
 for s in $EXTRA; do
     run_stage "bench-$s" bash -c "OUT=$OUTDIR/bench-$s bash bench/gpu_run.sh $s"
 done

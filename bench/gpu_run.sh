@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize seed scale2d scale3d tune profile forceab big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests sanitize seed scale2d scale3d tune profile forceab variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -23,9 +23,17 @@ if has tests; then
 fi
 if has sanitize; then
   log sanitize
+  # Two runs per tool (the engine tests, then the restart tests), so that one failing process does not hide
+  # the other's result; a failing run shows the end of its log.
   for tool in memcheck racecheck initcheck; do
-    compute-sanitizer --tool $tool --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaRestart.*' > "$OUTDIR/sanitizer-$tool.log" 2>&1
-    echo "$tool rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool.log" | tail -1)"
+    for part in engine restart; do
+      filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaEngine.AgreesWithCpuMdbc*'
+      [[ $part == restart ]] && filter='CudaRestart.*'
+      compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-$part.log" 2>&1
+      rc=$?
+      echo "$tool $part rc=$rc : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-$part.log" | tail -1)"
+      ((rc == 0)) || grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/sanitizer-$tool-$part.log" | tail -12
+    done
   done
 fi
 if has seed; then
@@ -64,6 +72,14 @@ if has forceab; then
     echo "2D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done; done 2>&1 | tee "$OUTDIR/forceab.log"
+fi
+if has variants; then
+  log variants
+  # The compile-time scheme variants of the force kernel against the generic kernel (bench/NOTES.md v7).
+  for gen in 1 0; do for dd in fourtakas2019 none; do
+    echo "2D generic=$gen diffusion=$dd: $(SPHFOAM_FORCE_GENERIC=$gen $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -diffusion $dd -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D generic=$gen diffusion=$dd: $(SPHFOAM_FORCE_GENERIC=$gen $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -diffusion $dd -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done; done 2>&1 | tee "$OUTDIR/variants.log"
 fi
 if has big; then
   log big

@@ -3,8 +3,15 @@ include(GoogleTest)
 
 # Fast unit tests: every tests/unit/*.cpp in one binary.
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+# test_snapshots*.cpp test the snapshots library, which exists only where libpng was found.
+if(NOT TARGET sphSnapshots)
+  list(FILTER UNIT_TESTS EXCLUDE REGEX "/test_snapshots[^/]*\\.cpp$")
+endif()
 add_executable(sphUnitTests ${UNIT_TESTS})
 target_link_libraries(sphUnitTests PRIVATE sph GTest::gtest GTest::gtest_main)
+if(TARGET sphSnapshots)
+  target_link_libraries(sphUnitTests PRIVATE sphSnapshots)
+endif()
 target_compile_definitions(sphUnitTests PRIVATE SPHFOAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                 SPHFOAM_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(sphUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -19,7 +19,7 @@ cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$
     { tail -30 "$OUTDIR/configure.log"; exit 1; }
 grep -q "CUDA engine ON" "$OUTDIR/configure.log" || echo "WARNING: the CUDA engine is not built (see configure.log)"
 # The applications and every utility (a case's Allrun may use any of them), not the tests.
-targets="sphSeed sphFoam $(sed -nE 's/^ *sphfoam_app\(([A-Za-z0-9_]+) .*/\1/p' utilities/CMakeLists.txt | tr '\n' ' ')"
+targets="sphSeed sphFoam $(bash bench/utilityTargets.sh "$B")"
 cmake --build "$B" -j"$(nproc)" --target $targets > "$OUTDIR/build.log" 2>&1 ||
     { grep -E "error" "$OUTDIR/build.log" | head -30; exit 1; }
 

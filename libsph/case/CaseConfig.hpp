@@ -68,6 +68,8 @@ struct SphSchemes {
     std::optional<double> ljR0;  // m; default: dx
     double verletSkin = 0.1;     // -, GPU neighbour skin as a fraction of the kernel radius
     BoundaryType boundaryType = BoundaryType::lennardJones; // boundaryForce.type
+    double mdbcDeterminantLimit = 1e-3;                     // -, boundaryForce.determinantLimit (mdbc)
+    double mdbcKernelSumLimit = 0;                          // -, boundaryForce.kernelSumLimit (mdbc)
     DensityDiffusionType densityDiffusion = DensityDiffusionType::none;
     double densityDiffusionDelta = 0.1; // -, delta of the density diffusion term
 };

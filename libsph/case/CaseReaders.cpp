@@ -95,11 +95,16 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
     xsph.finish();
 
     Dictionary bf = d.subDict("boundaryForce");
-    bf.allowKeys({"type", "D", "p1", "p2", "r0"});
-    // lennardJones (Monaghan 1994) or dynamic boundary particles (DBC, Crespo et al. 2007); D, p1, p2, r0 are
-    // read (and checked) either way, and used only by lennardJones.
+    bf.allowKeys({"type", "D", "p1", "p2", "r0", "determinantLimit", "kernelSumLimit"});
+    // lennardJones (Monaghan 1994), dynamic boundary particles (DBC, Crespo et al. 2007) or modified dynamic
+    // boundary particles (mDBC, English et al. 2022); D, p1, p2, r0 are read (and checked) either way, and
+    // used only by lennardJones; determinantLimit and kernelSumLimit likewise, used only by mdbc.
     s.boundaryType = bf.choice("type", s.boundaryType,
-                               {{"lennardJones", BoundaryType::lennardJones}, {"dynamic", BoundaryType::dynamic}});
+                               {{"lennardJones", BoundaryType::lennardJones},
+                                {"dynamic", BoundaryType::dynamic},
+                                {"mdbc", BoundaryType::mdbc}});
+    s.mdbcDeterminantLimit = bf.number("determinantLimit", s.mdbcDeterminantLimit, Range::nonNegative());
+    s.mdbcKernelSumLimit = bf.number("kernelSumLimit", s.mdbcKernelSumLimit, Range::closed(0, 1));
     s.ljD = bf.number("D", s.ljD, Range::nonNegative());
     // The upper bound only keeps the exponents in an int; physical choices are (12, 4) or (4, 2).
     s.ljP1 = static_cast<int>(bf.integer("p1", s.ljP1, Range::leftOpen(0, 1000)));

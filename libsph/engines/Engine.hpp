@@ -3,6 +3,7 @@
 // (or host) arrays, the neighbour search and the reductions; the physics they call lives in libsph/physics.
 #include "case/CaseConfig.hpp"
 #include "core/Error.hpp"
+#include "particles/BoundaryGhosts.hpp"
 #include "particles/CarriedState.hpp"
 #include "particles/ParticleSet.hpp"
 #include "physics/SphParams.hpp"
@@ -24,6 +25,10 @@ template <int D> struct EngineSettings {
     double rhoMaxFactor = 2.0; // ... or rho > rhoMaxFactor * rho0
     double verletSkin = 0.1;   // -, skin as a fraction of the kernel radius (CUDA engine)
     CaseMeta meta;             // domain used for the cell grid
+    // mDBC (params.boundary == BoundaryType::mdbc): the ghost node of every boundary particle, by id
+    // (seed/GhostNodes.hpp; run/CaseSetup attaches it). Null otherwise; an engine throws at setState when a
+    // boundary particle has none.
+    std::shared_ptr<const BoundaryGhosts<D>> ghosts;
 };
 
 struct AdvanceResult {

@@ -144,6 +144,10 @@ template <int D> class ParallelTimeLoop {
         if (comm_.rank() == 0)
             readState<D>(start_.stateFile, ps, ts, meta_, &carried);
         settings_ = makeEngineSettings<D>(dicts_, meta_);
+        if (settings_.params.boundary == BoundaryType::mdbc) // every rank reads the dictionaries: all stop
+            throw Error(
+                "boundaryForce type mdbc does not run with -parallel yet (run without -parallel, or use "
+                "type dynamic)");
         if (ts.deltaT <= 0)
             ts.deltaT = dicts_.control.deltaT;
         const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;

@@ -76,11 +76,11 @@ SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, 
 //   rho_ji^H = rho(P_i + rho0 g . r_ji) - rho_i,   so   rho_ji^T - rho_ji^H = rho_j - rho(P_i + rho0 g . r_ji),
 // which agrees with the paper to first order in the pressure difference and vanishes to round-off for any
 // hydrostatic profile P = P_ref + rho0 g . (x - x_ref) (the seeder's hydrostatic start), at all depths.
-template <int D, class T>
+template <int D, class T, class Scheme = RuntimeScheme>
 SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>& a, const FluidState<D, T>& b,
                               const Vec<D, T>& rij, T F) {
     T drho;
-    if (prm.densityDiffusion == DensityDiffusionType::fourtakas2019) {
+    if (Scheme::densityDiffusion(prm) == DensityDiffusionType::fourtakas2019) {
         T pHj = taitPressure(prm.eos, a.rho) - prm.eos.rho0 * dot(prm.g, rij); // P_i + rho0 g . r_ji
         pHj = pHj > -prm.eos.B ? pHj : -prm.eos.B;                             // keeps (1 + P/B) >= 0
         drho = b.rho - taitDensity(prm.eos, pHj);
@@ -92,17 +92,17 @@ SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>
 
 // fluidFluid is false when b is a dynamic boundary particle (DBC): then the XSPH and the density diffusion,
 // which are fluid-fluid terms, are left out; pressure, viscosity and continuity act as between fluid particles.
-template <int D, class T>
+template <int D, class T, class Scheme = RuntimeScheme>
 SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, T>& a,
                                 const FluidState<D, T>& b, const Vec<D, T>& rij, T r2,
                                 ParticleRates<D, T>& out, bool fluidFluid = true) {
-    KernelValue<T> kv = evalKernel(prm.kernel, r2);
+    KernelValue<T> kv = evalKernel<Scheme>(prm.kernel, r2);
     if (kv.F == T(0) && kv.W == T(0)) return;
     Vec<D, T> vij = a.v - b.v;
     T vr = dot(vij, rij);
     T invRhoij = T(2) / (a.rho + b.rho);
     T pi = T(0);
-    const bool laminar = prm.viscosity == ViscosityModel::laminar;
+    const bool laminar = Scheme::viscosity(prm) == ViscosityModel::laminar;
     if (vr < T(0)) {
         T mu = prm.kernel.h * vr / (r2 + prm.eta2);
         if (!laminar) {
@@ -125,7 +125,8 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
         out.dvdt += visc * vij;
         out.dedt -= T(0.5) * visc * dot(vij, vij);
     }
-    if (fluidFluid && prm.densityDiffusion != DensityDiffusionType::none) out.drhodt += densityDiffusionPair(prm, a, b, rij, kv.F);
+    if (fluidFluid && Scheme::densityDiffusion(prm) != DensityDiffusionType::none)
+        out.drhodt += densityDiffusionPair<D, T, Scheme>(prm, a, b, rij, kv.F);
 }
 
 } // namespace sph

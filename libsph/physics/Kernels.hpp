@@ -3,6 +3,7 @@
 // Each kernel provides W and the factor F with grad_i W_ij = F(r) * r_ij (r_ij = x_i - x_j), which avoids
 // the 1/r singularity of dW/dr * r_ij / r at r -> 0.
 #include "core/HostDevice.hpp"
+#include "physics/SchemeOptions.hpp"
 #include <cmath>
 
 namespace sph {
@@ -92,8 +93,8 @@ template <class T> SPH_HD KernelValue<T> cubicSplineKernel(const KernelParams<T>
     return {k.sigma * T(0.25) * b * b * b, k.sigma * T(-0.75) * b * b / q * k.invH2};
 }
 
-template <class T> SPH_HD KernelValue<T> evalKernel(const KernelParams<T>& k, T r2) {
-    switch (k.type) {
+template <class Scheme = RuntimeScheme, class T> SPH_HD KernelValue<T> evalKernel(const KernelParams<T>& k, T r2) {
+    switch (Scheme::kernelType(k)) {
     case KernelType::gaussian: return gaussianKernel(k, r2);
     case KernelType::wendlandC2: return wendlandC2Kernel(k, r2);
     default: return cubicSplineKernel(k, r2);

@@ -10,29 +10,29 @@ namespace sph {
 // no SPH density or pressure. Dynamic boundary particles (DBC, Crespo et al. 2007) act on fluid particle i as
 // fluid particles at rest do, through the pressure of their own density (Tait), the viscosity and the
 // continuity term; the fluid-only terms (XSPH, density diffusion) leave them out.
-template <int D, class T>
+template <int D, class T, class Scheme = RuntimeScheme>
 SPH_HD void accumulateNeighbour(const SphParams<D, T>& prm, const FluidState<D, T>& si, const FluidState<D, T>& sj,
                                 bool jIsBoundary, ParticleRates<D, T>& out) {
     Vec<D, T> rij = si.x - sj.x;
     T r2 = norm2(rij);
-    if (jIsBoundary && prm.boundary == BoundaryType::lennardJones) {
+    if (jIsBoundary && Scheme::boundary(prm) == BoundaryType::lennardJones) {
         accumulateBoundaryPair(prm.lj, rij, r2, out.dvdt);
     } else if (r2 < prm.kernel.radius * prm.kernel.radius) {
-        accumulateFluidPair(prm, si, sj, rij, r2, out, !jIsBoundary);
+        accumulateFluidPair<D, T, Scheme>(prm, si, sj, rij, r2, out, !jIsBoundary);
     }
 }
 
 // DBC: the density rate of a dynamic boundary particle i, by the continuity equation over its fluid neighbours
 // only (Crespo et al. 2007; boundary-boundary pairs do not interact, as in DualSPHysics):
 //   d rho_i/dt = sum_{j fluid} m_j v_ij . grad_i W_ij.
-template <int D, class T>
+template <int D, class T, class Scheme = RuntimeScheme>
 SPH_HD void accumulateBoundaryDensity(const SphParams<D, T>& prm, const FluidState<D, T>& si,
                                       const FluidState<D, T>& sj, bool jIsBoundary, ParticleRates<D, T>& out) {
     if (jIsBoundary) return;
     Vec<D, T> rij = si.x - sj.x;
     T r2 = norm2(rij);
     if (!(r2 < prm.kernel.radius * prm.kernel.radius)) return;
-    KernelValue<T> kv = evalKernel(prm.kernel, r2);
+    KernelValue<T> kv = evalKernel<Scheme>(prm.kernel, r2);
     out.drhodt += sj.m * kv.F * dot(si.v - sj.v, rij);
 }
 

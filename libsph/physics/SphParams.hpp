@@ -21,8 +21,30 @@ enum class DensityDiffusionType { none, molteni2009, fourtakas2019 };
 // Lo & Shao 2002 / Morris et al. 1997 with a physical kinematic viscosity nu0 (Pi_ij then off).
 enum class ViscosityModel { artificial, laminar };
 // How boundary particles act: the Lennard-Jones repulsion of Monaghan 1994, or dynamic boundary particles
-// (DBC, Crespo et al. 2007, Comput. Mater. Contin. 5:173) that carry a density and act through the SPH terms.
-enum class BoundaryType { lennardJones, dynamic };
+// (DBC, Crespo et al. 2007, Comput. Mater. Contin. 5:173) that carry a density and act through the SPH terms,
+// or the modified dynamic boundary particles (mDBC, English et al. 2022, Comp. Part. Mech. 9:1; Mdbc.hpp) that
+// act as DBC particles but take their density from a ghost node in the fluid instead of integrating it.
+enum class BoundaryType { lennardJones, dynamic, mdbc };
+
+// mDBC (Mdbc.hpp): the reference density and the two fallbacks of the ghost-node extrapolation.
+template <class T> struct MdbcParams {
+    T rho0;                       // kg/m^3, floor of the boundary density; its value with no fluid at the ghost
+    T determinantLimit = T(1e-3); // -, |det| of the corrected system below which the Shepard value is used
+    T kernelSumLimit = T(0);      // -, sum_j V_j W_gj at or below which rho_b = rho0
+};
+
+// A scheme with its options fixed at compile time (see SchemeOptions.hpp): the physics functions given it
+// compile only the branches of these options. matches() says whether run-time parameters are this scheme.
+template <KernelType K, BoundaryType B, ViscosityModel V, DensityDiffusionType DD> struct FixedScheme {
+    static constexpr bool fixed = true;
+    template <class X> SPH_HD static constexpr KernelType kernelType(const X&) { return K; }
+    template <class X> SPH_HD static constexpr BoundaryType boundary(const X&) { return B; }
+    template <class X> SPH_HD static constexpr ViscosityModel viscosity(const X&) { return V; }
+    template <class X> SPH_HD static constexpr DensityDiffusionType densityDiffusion(const X&) { return DD; }
+    template <class P> static bool matches(const P& p) {
+        return p.kernel.type == K && p.boundary == B && p.viscosity == V && p.densityDiffusion == DD;
+    }
+};
 
 // The fields with initialisers are the options added beside Monaghan 1994; their defaults reproduce it.
 template <int D, class T> struct SphParams {
@@ -39,6 +61,7 @@ template <int D, class T> struct SphParams {
     ViscosityModel viscosity = ViscosityModel::artificial;
     T nu0 = T(1e-6);   // m^2/s, kinematic viscosity of the laminar model
     BoundaryType boundary = BoundaryType::lennardJones;
+    MdbcParams<T> mdbc{T(1000)}; // used by BoundaryType::mdbc only; rho0 is set to eos.rho0
 };
 
 } // namespace sph

@@ -3,6 +3,7 @@
 #include "case/PhysicsOptions.hpp"
 #include "case/ResolveTait.hpp"
 #include "core/Error.hpp"
+#include "seed/GhostNodes.hpp"
 #include "seed/Seeder.hpp"
 #include <cmath>
 
@@ -51,6 +52,21 @@ template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& di
     return s;
 }
 
+template <int D>
+void attachBoundaryGhosts(EngineSettings<D>& settings, const SeedDict& sd, const ParticleSet<D>& ps) {
+    if (settings.params.boundary != BoundaryType::mdbc)
+        return;
+    settings.ghosts = std::make_shared<const BoundaryGhosts<D>>(makeBoundaryGhosts<D>(sd, ps));
+}
+
+template <int D>
+void attachBoundaryGhosts(EngineSettings<D>& settings, const std::filesystem::path& caseDir,
+                          const ParticleSet<D>& ps) {
+    if (settings.params.boundary != BoundaryType::mdbc)
+        return;
+    attachBoundaryGhosts<D>(settings, readSeedDict(caseDir), ps);
+}
+
 template <int D> SeededCase<D> seedCaseInMemory(const std::filesystem::path& caseDir) {
     SeededCase<D> c;
     SeedDict sd = readSeedDict(caseDir);
@@ -64,11 +80,18 @@ template <int D> SeededCase<D> seedCaseInMemory(const std::filesystem::path& cas
     c.particles = seedParticles<D>(sd, c.meta, resolveTait(c.dicts.transport, c.dicts.gravity, c.meta),
                                    std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]), counts);
     c.settings = makeEngineSettings<D>(c.dicts, c.meta);
+    attachBoundaryGhosts<D>(c.settings, sd, c.particles);
     return c;
 }
 
 template SeededCase<2> seedCaseInMemory<2>(const std::filesystem::path&);
 template SeededCase<3> seedCaseInMemory<3>(const std::filesystem::path&);
+template void attachBoundaryGhosts<2>(EngineSettings<2>&, const SeedDict&, const ParticleSet<2>&);
+template void attachBoundaryGhosts<3>(EngineSettings<3>&, const SeedDict&, const ParticleSet<3>&);
+template void attachBoundaryGhosts<2>(EngineSettings<2>&, const std::filesystem::path&,
+                                      const ParticleSet<2>&);
+template void attachBoundaryGhosts<3>(EngineSettings<3>&, const std::filesystem::path&,
+                                      const ParticleSet<3>&);
 template EngineSettings<2> makeEngineSettings<2>(const CaseDictionaries&, const CaseMeta&);
 template EngineSettings<3> makeEngineSettings<3>(const CaseDictionaries&, const CaseMeta&);
 

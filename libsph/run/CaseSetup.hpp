@@ -18,6 +18,15 @@ CaseDictionaries readCaseDictionaries(const std::filesystem::path& caseDir);
 
 template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& dicts, const CaseMeta& meta);
 
+// mDBC (boundaryForce type mdbc): sets settings.ghosts, the ghost node of every boundary particle of ps from
+// the boundary shapes of sd (seed/GhostNodes.hpp); for other boundary types it does nothing. The overload
+// reads caseDir/system/seedDict. Throws Error for a boundary particle that no shape seeds.
+template <int D>
+void attachBoundaryGhosts(EngineSettings<D>& settings, const SeedDict& sd, const ParticleSet<D>& ps);
+template <int D>
+void attachBoundaryGhosts(EngineSettings<D>& settings, const std::filesystem::path& caseDir,
+                          const ParticleSet<D>& ps);
+
 // A case seeded in memory exactly as sphSeed would seed it, with its engine settings; nothing is written.
 // Used by tests and benchmarks.
 template <int D> struct SeededCase {

@@ -49,6 +49,7 @@ template <int D> class TimeLoop {
         CarriedState<D> carried;
         readState<D>(start_.stateFile, ps, ts, meta_, &carried);
         settings_ = makeEngineSettings<D>(dicts_, meta_);
+        attachBoundaryGhosts<D>(settings_, opt_.caseDir, ps); // mdbc only
         if (ts.deltaT <= 0)
             ts.deltaT = dicts_.control.deltaT;
         EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;

@@ -6,22 +6,6 @@
 
 namespace sph {
 
-namespace {
-
-using Side = BoundaryShape::LayerSide;
-
-// Points along a segment a->b at a spacing as close to s as fits a whole number of intervals; the end point b
-// is left to the next segment (or added by the caller) so shared vertices are seeded once.
-void seedSegment(const Point3& a, const Point3& b, double s, std::vector<Point3>& out) {
-    double len = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
-                           (b[2] - a[2]) * (b[2] - a[2]));
-    long n = std::max(1l, std::lround(len / s));
-    for (long k = 0; k < n; ++k) {
-        double t = double(k) / double(n);
-        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
-    }
-}
-
 // The polyline offset by distance d to one side (d > 0: the chosen side), with mitred corners: each inner
 // vertex moves to the intersection of the two offset segments, p + d (n1 + n2) / (1 + n1 . n2) for the unit
 // normals n1, n2 of the segments on either side, so a right-angled corner moves by d along both normals and
@@ -29,7 +13,8 @@ void seedSegment(const Point3& a, const Point3& b, double s, std::vector<Point3>
 // normal of their segment.
 std::vector<Point3> offsetPolyline(const BoundaryShape& shape, double d) {
     const auto& p = shape.points;
-    const double sign = shape.layerSide == Side::left ? 1.0 : -1.0; // left of (tx, ty) is (-ty, tx)
+    const double sign =
+        shape.layerSide == BoundaryShape::LayerSide::left ? 1.0 : -1.0; // left of (tx, ty) is (-ty, tx)
     std::vector<std::array<double, 2>> normal;
     for (std::size_t k = 0; k + 1 < p.size(); ++k) {
         const double tx = p[k + 1][0] - p[k][0], ty = p[k + 1][1] - p[k][1], len = std::hypot(tx, ty);
@@ -68,6 +53,22 @@ std::vector<Point3> offsetPolyline(const BoundaryShape& shape, double d) {
                             shape.name, shape.layers, shape.spacing, k, d));
     }
     return q;
+}
+
+namespace {
+
+using Side = BoundaryShape::LayerSide;
+
+// Points along a segment a->b at a spacing as close to s as fits a whole number of intervals; the end point b
+// is left to the next segment (or added by the caller) so shared vertices are seeded once.
+void seedSegment(const Point3& a, const Point3& b, double s, std::vector<Point3>& out) {
+    double len = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                           (b[2] - a[2]) * (b[2] - a[2]));
+    long n = std::max(1l, std::lround(len / s));
+    for (long k = 0; k < n; ++k) {
+        double t = double(k) / double(n);
+        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
+    }
 }
 
 void seedPolyline(const BoundaryShape& shape, std::vector<Point3>& out) {

@@ -16,4 +16,9 @@ namespace sph {
 // (an inward layer of a polyline or box collapses).
 void seedBoundaryShape(const BoundaryShape& shape, int dimension, std::vector<Point3>& out);
 
+// The vertices of a polyline shape offset by distance d to its layerSide (d < 0: to the other side, the
+// fluid's), with mitred corners; the layers of seedBoundaryShape lie at d = l spacing. Throws Error when the
+// points coincide or turn back, or (d > 0) when the offset collapses.
+std::vector<Point3> offsetPolyline(const BoundaryShape& shape, double d);
+
 } // namespace sph

@@ -207,7 +207,7 @@ TEST(Dictionaries, UnknownEnumValueListsAllowed) {
     EXPECT_INPUT_ERROR(readControlDict(sc.dir()), kControl, 1, "engine", "(allowed: auto, cpu, cuda)");
     sc.write(kSchemes, "boundaryForce:\n  type: repulsive\n");
     EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 2, "boundaryForce.type",
-                       "(allowed: lennardJones, dynamic)");
+                       "(allowed: lennardJones, dynamic, mdbc)");
 }
 
 TEST(Dictionaries, ControlDictRanges) {

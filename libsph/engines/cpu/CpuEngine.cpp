@@ -20,6 +20,7 @@ template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const Tim
         if (ps_.kind[i] == ParticleKind::fluid) fluid_.push_back(std::uint32_t(i));
         else if (dynamic) dynBound_.push_back(std::uint32_t(i));
     }
+    setupMdbc(); // mDBC: the boundary particles and their ghosts (their densities are set, not integrated)
     ratesValid_ = false;
     importedDtPending_ = false;
 }
@@ -111,6 +112,8 @@ template <int D> void CpuEngine<D>::buildNeighbours() {
 
 template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
     if (halo_) halo_->refresh(ps_); // current copies of the other ranks' particles within reach
+    if (!mdbcBound_.empty())
+        updateMdbcDensity(); // mDBC: boundary densities from the fluid at their ghosts
     buildNeighbours();
     const std::size_t n = ps_.size();
     const auto& prm = s_.params;

@@ -20,7 +20,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     CarriedState<D> exportCarried() override;
     void importCarried(const CarriedState<D>& c) override;
     std::size_t fluidOutsideDomain() override;
-    void setHaloExchange(HaloExchange<D>* h) override { halo_ = h; }
+    void setHaloExchange(HaloExchange<D>* h) override;
 
     // Exposed for tests: the neighbour list of the current positions.
     const NeighbourList<D>& neighbours() { buildNeighbours(); return nl_; }
@@ -44,6 +44,13 @@ template <int D> class CpuEngine final : public Engine<D> {
     std::vector<std::uint32_t> fluid_; // indices of fluid particles (boundaries are fixed)
     std::vector<std::uint32_t> dynBound_; // DBC: indices of boundary particles, whose density is integrated
     template <class Step> void advanceBoundaryDensity(Step&& step); // DBC: step(i) -> K, density only kept
+    // mDBC (CpuMdbc.cpp): the boundary particles and their ghost nodes, and the fluid binned by cell for the
+    // ghosts' neighbour search; updateMdbcDensity sets the boundary densities before each rate evaluation.
+    std::vector<std::uint32_t> mdbcBound_;
+    std::vector<Vec<D, double>> ghost_; // ghost_[b] of particle mdbcBound_[b]
+    std::vector<std::uint32_t> fluidCellStart_, fluidSorted_, fluidCell_;
+    void setupMdbc();
+    void updateMdbcDensity();
     K load(const ParticleSet<D>& p, std::size_t i) const;
     void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
 

@@ -114,6 +114,9 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     v_.V0 = leapfrog ? nullptr : extra + N;
     v_.RaOld = leapfrog ? extra : nullptr;
     v_.RbOld = leapfrog ? extra + N : nullptr;
+    // The cell sort permutes RaOld/RbOld before the first evaluation writes them (leapfrog); zeroing them
+    // keeps that gather from reading uninitialised memory (compute-sanitizer initcheck).
+    SPH_CUDA(cudaMemset(extra, 0, N * 32));
     v_.cellStart = (std::uint32_t*)alloc(C * 4);
     v_.cellCount = (std::uint32_t*)alloc(C * 4);
     v_.cellStartNew = (std::uint32_t*)alloc(C * 4);
@@ -140,6 +143,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
                         " differs");
     }
     allocate(int(ps.size()));
+    uploadGhosts(ps);
     for (std::size_t i = 0; i < ps.size(); ++i) {
         float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
@@ -229,14 +233,36 @@ int forceMinBlocks() {
     return minBlocks;
 }
 
+// SPHFOAM_FORCE_GENERIC=1: always the generic force kernel (the A/B test of the compile-time variants).
+bool forceGenericOnly() {
+    static const bool generic = [] {
+        const char* env = std::getenv("SPHFOAM_FORCE_GENERIC");
+        return env && std::atoi(env) == 1;
+    }();
+    return generic;
+}
+
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
     static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce, int onlyIf) {
         if constexpr (TPP == 1) {
+            const auto& p = v.prm;
+            const bool generic = forceGenericOnly();
             switch (forceMinBlocks()) {
             case 10: kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
             case 12: kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
-            default: kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
+            default:
+                if (!generic && BenchScheme::matches(p))
+                    kForceThread<D, 1, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else if (!generic && BenchNoDiffusionScheme::matches(p))
+                    kForceThread<D, 1, BenchNoDiffusionScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else if (!generic && DbcScheme::matches(p))
+                    kForceThread<D, 1, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else if (!generic && SeedScheme::matches(p))
+                    kForceThread<D, 1, SeedScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else
+                    kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                break;
             }
         } else
             kForce<D, TPP><<<blocks((long long)n * TPP), kForceBlock, 0, s>>>(v, a, b, reduce, onlyIf);
@@ -248,16 +274,20 @@ template <int TPP>
 void CudaEngine<D>::enqueueStepWith() {
     using F = ForceLaunch<D, TPP>;
     if (s_.integrator != IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
+        enqueueMdbc(); // mDBC: the boundary densities before every evaluation of the rates
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0);
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        enqueueMdbc();
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 0, 0);
         kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
         kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
     } else {
+        enqueueMdbc();
         F::run(n_, stream_, v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        enqueueMdbc();
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
         kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
         kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);

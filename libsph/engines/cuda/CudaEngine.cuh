@@ -36,6 +36,9 @@ template <int D> class CudaEngine final : public Engine<D> {
     void enqueueStep();
     template <int TPP> void enqueueStepWith();
     void buildGraph();
+    // mDBC (CudaMdbc.cu): the ghost nodes of ps's boundary particles to the device; the density kernel.
+    void uploadGhosts(const ParticleSet<D>& ps);
+    void enqueueMdbc();
     Control readControl();
 
     EngineSettings<D> s_;

@@ -51,6 +51,8 @@ template <int D> struct DeviceView {
     float4* RbOld;
     float4* A0;      // predictor-corrector and symplectic: x, rho at the start of the step
     float4* V0;      // predictor-corrector and symplectic: v, e at the start of the step
+    float4* ghost;   // mDBC: the ghost node of each boundary particle in setState order (index slot without
+                     // kBoundaryBit; CudaMdbc.cu); null for other boundary models
     std::uint32_t* cellStart; // numCells + 1 entries
     std::uint32_t* cellCount;
     std::uint32_t* cellStartNew;

@@ -2,57 +2,14 @@
 // The CUDA engine's per-step kernels: thin loops that call the shared SPH_HD physics (FluidPair,
 // BoundaryForce, Integrators). Every kernel returns at once when the device-side Control says the advance is
 // done or faulted, so a captured graph of many steps needs no host decision between steps.
+#include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/DeviceView.cuh"
+#include "engines/cuda/ForceVariants.cuh"
 #include "physics/Integrators.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cfloat>
 
 namespace sph::cuda {
-
-template <int D> __device__ __forceinline__ Vec<D, float> xyz(float4 a) {
-    Vec<D, float> r;
-    r[0] = a.x;
-    r[1] = a.y;
-    if constexpr (D == 3) r[2] = a.z;
-    return r;
-}
-template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, float w) {
-    return make_float4(v[0], v[1], D == 3 ? v[2] : 0.f, w);
-}
-
-// A step stops when the advance is done or faulted, and also when the skin is used up: the rest of the graph's
-// steps are skipped until the next graph launch, which starts with the sort.
-__device__ __forceinline__ bool halted(const Control* c) { return c->done | c->fault | c->needSort; }
-
-// Visits the rows of the (2R+1)^D cells around x, R = cells per interaction reach (1 or 2). Cells are numbered
-// x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays. Smaller cells
-// (R = 2) test fewer candidates: in 3D 5^3 cells of reach/2 hold ~58 % of the particles of 3^3 cells of reach.
-template <int D, class F>
-__device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, int R, const std::uint32_t* cellStart,
-                                               const Vec<D, float>& x, F&& f) {
-    int c[D];
-    for (int k = 0; k < D; ++k) c[k] = g.coord(x[k], k);
-    const int x0 = max(c[0] - R, 0), x1 = min(c[0] + R, g.dims[0] - 1);
-    const int y0 = max(c[1] - R, 0), y1 = min(c[1] + R, g.dims[1] - 1);
-    int z0 = 0, z1 = 0;
-    if constexpr (D == 3) {
-        z0 = max(c[2] - R, 0);
-        z1 = min(c[2] + R, g.dims[2] - 1);
-    }
-    for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y) {
-            int row = (z * g.dims[1] + y) * g.dims[0];
-            f(cellStart[row + x0], cellStart[row + x1 + 1]);
-        }
-}
-
-template <int D, class F>
-__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, int R, const std::uint32_t* cellStart,
-                                                 const Vec<D, float>& x, F&& f) {
-    forEachCellRow<D>(g, R, cellStart, x, [&](std::uint32_t b, std::uint32_t e) {
-        for (std::uint32_t j = b; j < e; ++j) f(j);
-    });
-}
 
 template <int D> __device__ __forceinline__ ParticleRates<D, float> loadRates(float4 a, float4 b) {
     ParticleRates<D, float> r;
@@ -81,7 +38,8 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
 // below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue traffic.
 // MinBlocks > 1 caps the registers so that MinBlocks blocks of 128 threads fit on an SM (occupancy against
 // spills; measured in bench/NOTES.md, v6).
-template <int D, int MinBlocks = 1>
+// Scheme (ForceVariants.cuh) fixes the options of a common scheme at compile time.
+template <int D, int MinBlocks = 1, class Scheme = AnyScheme>
 __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt,
                                                                int onlyIfRatesInvalid) {
     const Control* ctrl = v.ctrl;
@@ -89,9 +47,9 @@ __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, 
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     float dtLocal = FLT_MAX;
     const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
+    const auto& prm = v.prm;
     // DBC: boundary particles get their density rate as well (only that; they set no stable-step limit)
-    if (i < v.n && (!iBoundary || v.prm.boundary == BoundaryType::dynamic)) {
-        const auto& prm = v.prm;
+    if (i < v.n && (!iBoundary || Scheme::boundary(prm) == BoundaryType::dynamic)) {
         const float4 a = v.A[i], b = v.B[i];
         FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
@@ -104,9 +62,9 @@ __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, 
             const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
             FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
             if (iBoundary)
-                accumulateBoundaryDensity(prm, si, sj, boundary, r);
+                accumulateBoundaryDensity<D, float, Scheme>(prm, si, sj, boundary, r);
             else
-                accumulateNeighbour(prm, si, sj, boundary, r);
+                accumulateNeighbour<D, float, Scheme>(prm, si, sj, boundary, r);
         });
         if (!iBoundary) finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
