@@ -4,6 +4,7 @@
 # validation runs (damBreakWallPressure and hydrostaticTank, the damBreak2D resolution study, damBreak3D) and optionally benchmark
 # stages. Everything under $OUT is packed into $OUT/all.tgz at the end, also when the deadline cuts it short.
 # Usage: bash bench/gpu_all.sh [seconds] [extra gpu_run.sh stages...]   (default 560 s, no extra stages)
+#        FIRST_STAGES="build tests" (default "build tests sanitize"): the gpu_run.sh stages run first.
 # Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
@@ -18,7 +19,7 @@ left() { echo $((limit - ($(date +%s) - start))); }
 log() { echo "=== $* ($(date +%T), $(left) s left)"; }
 # gpu_run.sh packs its own logs into gpu-logs.tgz; keep them under $OUT/gpurun.
 mkdir -p "$OUTDIR/gpurun"
-OUT="$OUTDIR/gpurun" timeout "$(left)" bash bench/gpu_run.sh build tests sanitize
+OUT="$OUTDIR/gpurun" timeout "$(left)" bash bench/gpu_run.sh ${FIRST_STAGES-build tests sanitize}
 export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
 targets="sphSeed sphFoam $(bash bench/utilityTargets.sh build-gpu)"
 log build utilities
