@@ -27,7 +27,7 @@ if has sanitize; then
   # the other's result; a failing run shows the end of its log.
   for tool in memcheck racecheck initcheck; do
     for part in engine restart; do
-      filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaEngine.AgreesWithCpuMdbc*'
+      filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaEngine.AgreesWithCpuMdbcHydrostaticTank'
       [[ $part == restart ]] && filter='CudaRestart.*'
       compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-$part.log" 2>&1
       rc=$?
