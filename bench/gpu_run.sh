@@ -25,8 +25,9 @@ if has sanitize; then
   log sanitize
   # Two runs per tool (the engine tests, then the restart tests), so that one failing process does not hide
   # the other's result; a failing run shows the end of its log.
-  for tool in memcheck racecheck initcheck; do
-    for part in engine restart; do
+  # SANITIZE_TOOLS and SANITIZE_PARTS narrow it for a short call (default: every tool on both parts).
+  for tool in ${SANITIZE_TOOLS:-memcheck racecheck initcheck}; do
+    for part in ${SANITIZE_PARTS:-engine restart}; do
       filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaEngine.AgreesWithCpuMdbcHydrostaticTank'
       [[ $part == restart ]] && filter='CudaRestart.*'
       compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-$part.log" 2>&1
