@@ -1,6 +1,7 @@
-// mDBC (English et al. 2022) on the CUDA engine against the CPU engine: both call the same Mdbc.hpp functions,
-// so after N steps the positions, the energy and the boundary particles' densities must agree as closely as
-// for the other schemes (float against double). Skips, with the reason printed, without a usable CUDA device.
+// mDBC (English et al. 2022) on the CUDA engine against the CPU engine: both call the same Mdbc.hpp
+// functions, so after N steps the positions, the energy and the boundary particles' densities must agree as
+// closely as for the other schemes (float against double). Skips, with the reason printed, without a usable
+// CUDA device.
 #include "../common/CaseFixture.hpp"
 #include "run/CaseSetup.hpp"
 #include <algorithm>
@@ -11,10 +12,11 @@ using namespace sph;
 
 namespace {
 
-#define SPH_REQUIRE_GPU()                                                                                      \
-    do {                                                                                                       \
-        std::string why;                                                                                       \
-        if (!cudaEngineAvailable(why)) GTEST_SKIP() << "no usable CUDA device: " << why;                       \
+#define SPH_REQUIRE_GPU()                                                                                    \
+    do {                                                                                                     \
+        std::string why;                                                                                     \
+        if (!cudaEngineAvailable(why))                                                                       \
+            GTEST_SKIP() << "no usable CUDA device: " << why;                                                \
     } while (0)
 
 template <int D> struct Run {
@@ -45,20 +47,24 @@ template <int D> void expectMdbcAgreement(test::LoadedCase<D> c, long steps, con
     Run<D> gpu = run<D>(EngineChoice::cuda, c, steps);
     ASSERT_EQ(cpu.ps.size(), gpu.ps.size());
     const double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
-    const double eRel = std::abs(cpu.dg.totalEnergy() - gpu.dg.totalEnergy()) / std::abs(cpu.dg.totalEnergy());
-    // The boundary densities: set from the fluid at the ghosts before every evaluation, the quantity mDBC adds.
+    const double eRel =
+        std::abs(cpu.dg.totalEnergy() - gpu.dg.totalEnergy()) / std::abs(cpu.dg.totalEnergy());
+    // The boundary densities: set from the fluid at the ghosts before every evaluation, the quantity mDBC
+    // adds.
     const double rho0 = c.settings.params.eos.rho0;
     double maxRhoDiff = 0, maxExcess = 0;
     for (std::size_t i = 0; i < cpu.ps.size(); ++i) {
-        if (cpu.ps.kind[i] != ParticleKind::boundary) continue;
+        if (cpu.ps.kind[i] != ParticleKind::boundary)
+            continue;
         EXPECT_EQ(cpu.ps.id[i], gpu.ps.id[i]);
         maxRhoDiff = std::max(maxRhoDiff, std::abs(cpu.ps.rho[i] - gpu.ps.rho[i]) / rho0);
         maxExcess = std::max(maxExcess, cpu.ps.rho[i] / rho0 - 1);
     }
-    std::printf("[mdbc agreement, %s] %ld steps: t_cpu = %.9g s, t_gpu = %.9g s, RMS position difference / dx = "
-                "%.3e, energy rel diff = %.3e, max boundary |rho_cpu - rho_gpu| / rho0 = %.3e (max rho_b / rho0 "
-                "- 1 = %.3e)\n",
-                name, steps, cpu.ts.time, gpu.ts.time, rms, eRel, maxRhoDiff, maxExcess);
+    std::printf(
+        "[mdbc agreement, %s] %ld steps: t_cpu = %.9g s, t_gpu = %.9g s, RMS position difference / dx = "
+        "%.3e, energy rel diff = %.3e, max boundary |rho_cpu - rho_gpu| / rho0 = %.3e (max rho_b / rho0 "
+        "- 1 = %.3e)\n",
+        name, steps, cpu.ts.time, gpu.ts.time, rms, eRel, maxRhoDiff, maxExcess);
     EXPECT_LT(rms, 1e-3);
     EXPECT_EQ(cpu.dg.fluidMass, gpu.dg.fluidMass);
     EXPECT_LT(eRel, 1e-4);

@@ -40,17 +40,20 @@ SphParams<D, T> params(KernelType k, BoundaryType b, ViscosityModel v, DensityDi
 template <int D, class T> Vec<D, T> randomVec(std::mt19937& rng, double scale) {
     std::uniform_real_distribution<double> u(-1, 1);
     Vec<D, T> r;
-    for (int k = 0; k < D; ++k) r[k] = T(scale * u(rng));
+    for (int k = 0; k < D; ++k)
+        r[k] = T(scale * u(rng));
     return r;
 }
 
 template <int D, class T> bool sameRates(const ParticleRates<D, T>& a, const ParticleRates<D, T>& b) {
     bool same = a.drhodt == b.drhodt && a.dedt == b.dedt && a.maxMu == b.maxMu;
-    for (int k = 0; k < D; ++k) same = same && a.dvdt[k] == b.dvdt[k] && a.xsph[k] == b.xsph[k];
+    for (int k = 0; k < D; ++k)
+        same = same && a.dvdt[k] == b.dvdt[k] && a.xsph[k] == b.xsph[k];
     return same;
 }
 
-template <int D, class T, KernelType K, BoundaryType B, ViscosityModel V, DensityDiffusionType DD> void check() {
+template <int D, class T, KernelType K, BoundaryType B, ViscosityModel V, DensityDiffusionType DD>
+void check() {
     using Fixed = FixedScheme<K, B, V, DD>;
     const SphParams<D, T> p = params<D, T>(K, B, V, DD);
     ASSERT_TRUE(Fixed::matches(p));
@@ -75,8 +78,9 @@ template <int D, class T, KernelType K, BoundaryType B, ViscosityModel V, Densit
     }
     EXPECT_GT(hits, 50) << "too few pairs inside the support to test anything";
     // A scheme that differs in one option does not match.
-    EXPECT_FALSE((FixedScheme<K, B, V, DD == DensityDiffusionType::none ? DensityDiffusionType::fourtakas2019
-                                                                         : DensityDiffusionType::none>::matches(p)));
+    EXPECT_FALSE((FixedScheme < K, B, V,
+                  DD == DensityDiffusionType::none ? DensityDiffusionType::fourtakas2019
+                                                   : DensityDiffusionType::none > ::matches(p)));
 }
 
 template <int D, class T> void allSchemes() {

@@ -1,9 +1,9 @@
 // mDBC on the CUDA engine (English et al. 2022; the physics is libsph/physics/Mdbc.hpp, shared with the CPU
 // engine): the ghost nodes of the boundary particles, uploaded at setState, and the kernel that sets every
 // boundary particle's density from the fluid around its ghost before each rate evaluation.
+#include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
-#include "engines/cuda/CellTraversal.cuh"
 #include "physics/Mdbc.hpp"
 #include <fmt/format.h>
 
@@ -14,19 +14,24 @@ constexpr int kMdbcBlock = 128;
 
 // One thread per boundary particle. Fluid neighbours of the ghost are visited in cell-sorted order (the same
 // order as the candidates of a particle at the ghost), so the sums, and the density, are deterministic. The
-// boundary entries written here (A.w, B.w) are read by no other thread of this kernel: only fluid j are summed.
+// boundary entries written here (A.w, B.w) are read by no other thread of this kernel: only fluid j are
+// summed.
 template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* ghost) {
-    if (halted(v.ctrl)) return;
+    if (halted(v.ctrl))
+        return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= v.n) return;
+    if (i >= v.n)
+        return;
     const std::uint32_t s = v.slot[i];
-    if (!(s & kBoundaryBit)) return;
+    if (!(s & kBoundaryBit))
+        return;
     const float4 g4 = ghost[s & ~kBoundaryBit];
     const Vec<D, float> xg = xyz<D>(g4);
     const float4 a = v.A[i];
     GhostMoments<D, float> acc{};
     forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, xg, [&](std::uint32_t j) {
-        if (__ldg(&v.slot[j]) & kBoundaryBit) return;
+        if (__ldg(&v.slot[j]) & kBoundaryBit)
+            return;
         const float4 aj = __ldg(&v.A[j]);
         accumulateGhostMoments<D, float>(v.prm.kernel, xg, xyz<D>(aj), v.massFluid, aj.w, acc);
     });
@@ -38,17 +43,21 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
 
 template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
     v_.ghost = nullptr;
-    if (s_.params.boundary != BoundaryType::mdbc || ps.size() == 0) return;
-    if (!s_.ghosts) throw Error("mdbc boundaries: the engine was given no ghost nodes");
+    if (s_.params.boundary != BoundaryType::mdbc || ps.size() == 0)
+        return;
+    if (!s_.ghosts)
+        throw Error("mdbc boundaries: the engine was given no ghost nodes");
     std::vector<float4> g(ps.size(), make_float4(0, 0, 0, 0));
     for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.kind[i] != ParticleKind::boundary) continue;
+        if (ps.kind[i] != ParticleKind::boundary)
+            continue;
         const Vec<D, double>* p = s_.ghosts->find(ps.id[i]);
         if (!p)
             throw Error(fmt::format(fmt::runtime("mdbc boundaries: boundary particle {} has no ghost node"),
                                     ps.id[i]));
         float x[3] = {0, 0, 0};
-        for (int k = 0; k < D; ++k) x[k] = float((*p)[k]);
+        for (int k = 0; k < D; ++k)
+            x[k] = float((*p)[k]);
         g[i] = make_float4(x[0], x[1], x[2], 1.f);
     }
     void* d = nullptr;
@@ -60,7 +69,8 @@ template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
 }
 
 template <int D> void CudaEngine<D>::enqueueMdbc() {
-    if (!v_.ghost) return;
+    if (!v_.ghost)
+        return;
     kMdbcDensity<D><<<(n_ + kMdbcBlock - 1) / kMdbcBlock, kMdbcBlock, 0, stream_>>>(v_, v_.ghost);
 }
 

@@ -20,8 +20,8 @@ using SeedScheme = FixedScheme<KernelType::gaussian, BoundaryType::lennardJones,
 using DbcScheme = FixedScheme<KernelType::wendlandC2, BoundaryType::dynamic, ViscosityModel::artificial,
                               DensityDiffusionType::fourtakas2019>;
 // sphBenchmark's scaling cases, with and without density diffusion.
-using BenchScheme = FixedScheme<KernelType::wendlandC2, BoundaryType::lennardJones, ViscosityModel::artificial,
-                                DensityDiffusionType::fourtakas2019>;
+using BenchScheme = FixedScheme<KernelType::wendlandC2, BoundaryType::lennardJones,
+                                ViscosityModel::artificial, DensityDiffusionType::fourtakas2019>;
 using BenchNoDiffusionScheme = FixedScheme<KernelType::wendlandC2, BoundaryType::lennardJones,
                                            ViscosityModel::artificial, DensityDiffusionType::none>;
 
