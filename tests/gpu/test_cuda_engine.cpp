@@ -1,6 +1,6 @@
 // The CUDA engine against the reference CPU engine. Every test skips, with the reason printed, where no CUDA
 // device is usable (a CPU-only build, or no GPU on the machine).
-#include "../common/CaseFixture.hpp"
+#include "../common/GpuTestSupport.hpp"
 #include "core/Error.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 #include <gtest/gtest.h>
@@ -13,32 +13,8 @@ using namespace sph;
 
 namespace {
 
-#define SPH_REQUIRE_GPU()                                                                                      \
-    do {                                                                                                       \
-        std::string why;                                                                                       \
-        if (!cudaEngineAvailable(why)) GTEST_SKIP() << "no usable CUDA device: " << why;                       \
-    } while (0)
-
-template <int D> struct RunResult {
-    ParticleSet<D> ps;
-    TimeState ts;
-    Diagnostics dg;
-};
-
-template <int D> RunResult<D> runSteps(EngineChoice which, const test::LoadedCase<D>& c, long steps) {
-    std::string log;
-    auto engine = makeEngine<D>(which, c.settings, log);
-    TimeState ts0;
-    ts0.deltaT = c.settings.deltaT;
-    engine->setState(c.particles, ts0);
-    AdvanceResult r = engine->advance(1e9, steps);
-    EXPECT_FALSE(r.fault) << r.faultMessage;
-    EXPECT_EQ(r.steps, steps);
-    RunResult<D> out;
-    engine->getState(out.ps, out.ts);
-    out.dg = engine->diagnostics();
-    return out;
-}
+template <int D> using RunResult = test::EngineRun<D>;
+using test::runSteps;
 
 template <int D> void expectAgreement(const test::LoadedCase<D>& c, long steps) {
     RunResult<D> cpu = runSteps<D>(EngineChoice::cpu, c, steps);

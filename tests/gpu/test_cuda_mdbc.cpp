@@ -2,7 +2,7 @@
 // functions, so after N steps the positions, the energy and the boundary particles' densities must agree as
 // closely as for the other schemes (float against double). Skips, with the reason printed, without a usable
 // CUDA device.
-#include "../common/CaseFixture.hpp"
+#include "../common/GpuTestSupport.hpp"
 #include "run/CaseSetup.hpp"
 #include <algorithm>
 #include <cmath>
@@ -12,39 +12,15 @@ using namespace sph;
 
 namespace {
 
-#define SPH_REQUIRE_GPU()                                                                                    \
-    do {                                                                                                     \
-        std::string why;                                                                                     \
-        if (!cudaEngineAvailable(why))                                                                       \
-            GTEST_SKIP() << "no usable CUDA device: " << why;                                                \
-    } while (0)
-
-template <int D> struct Run {
-    ParticleSet<D> ps;
-    TimeState ts;
-    Diagnostics dg;
-};
-
-template <int D> Run<D> run(EngineChoice which, const test::LoadedCase<D>& c, long steps) {
-    std::string log;
-    auto engine = makeEngine<D>(which, c.settings, log);
-    TimeState ts0;
-    ts0.deltaT = c.settings.deltaT;
-    engine->setState(c.particles, ts0);
-    AdvanceResult r = engine->advance(1e9, steps);
-    EXPECT_FALSE(r.fault) << r.faultMessage;
-    EXPECT_EQ(r.steps, steps);
-    Run<D> out;
-    engine->getState(out.ps, out.ts);
-    out.dg = engine->diagnostics();
-    return out;
+template <int D> test::EngineRun<D> run(EngineChoice which, const test::LoadedCase<D>& c, long steps) {
+    return test::runSteps<D>(which, c, steps);
 }
 
 template <int D> void expectMdbcAgreement(test::LoadedCase<D> c, long steps, const char* name) {
     ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc) << name;
     ASSERT_TRUE(c.settings.ghosts) << name;
-    Run<D> cpu = run<D>(EngineChoice::cpu, c, steps);
-    Run<D> gpu = run<D>(EngineChoice::cuda, c, steps);
+    test::EngineRun<D> cpu = run<D>(EngineChoice::cpu, c, steps);
+    test::EngineRun<D> gpu = run<D>(EngineChoice::cuda, c, steps);
     ASSERT_EQ(cpu.ps.size(), gpu.ps.size());
     const double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
     const double eRel =

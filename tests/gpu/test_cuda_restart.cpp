@@ -3,7 +3,7 @@
 // The restarted engine starts from a fresh cell sort, so its sums run in another order: the result must agree
 // within float round-off, not bit for bit. Also the out-of-domain count against the CPU engine's. Every test
 // skips, with the reason printed, where no CUDA device is usable.
-#include "../common/CaseFixture.hpp"
+#include "../common/GpuTestSupport.hpp"
 #include "core/Error.hpp"
 #include "io/StateFile.hpp"
 #include <gtest/gtest.h>
@@ -14,12 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-#define SPH_REQUIRE_GPU()                                                                                    \
-    do {                                                                                                     \
-        std::string why;                                                                                     \
-        if (!cudaEngineAvailable(why))                                                                       \
-            GTEST_SKIP() << "no usable CUDA device: " << why;                                                \
-    } while (0)
 
 struct Snapshot {
     ParticleSet<2> ps;
