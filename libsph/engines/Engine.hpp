@@ -9,6 +9,7 @@
 #include "physics/SphParams.hpp"
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace sph {
 
@@ -64,6 +65,38 @@ template <int D> class HaloExchange {
 // AdvanceResult::faultMessage on the ranks that stopped for another rank's fault.
 inline constexpr const char* kFaultOnAnotherRank = "numerical fault on another rank";
 
+// The state of an engine at one moment, taken without waiting for it to reach the host: the solver takes one
+// at every write time and hands it to its writer thread, which collects it while the engine goes on with the
+// next steps (issue 3: output overlapped with the steps). The time is known at once; collect() waits for the
+// particle data and may be called from another thread, once.
+template <int D> class StateCapture {
+  public:
+    explicit StateCapture(const TimeState& ts) : ts_(ts) {}
+    virtual ~StateCapture() = default;
+    const TimeState& timeState() const { return ts_; }
+    // The particles, in the particle order of setState (ids are carried).
+    virtual void collect(ParticleSet<D>& ps) = 0;
+
+  private:
+    TimeState ts_;
+};
+
+// A capture that already holds its state (engines whose state is in host memory).
+template <int D> class HostStateCapture final : public StateCapture<D> {
+  public:
+    HostStateCapture(ParticleSet<D> ps, const TimeState& ts) : StateCapture<D>(ts), ps_(std::move(ps)) {}
+    void collect(ParticleSet<D>& ps) override {
+        if (collected_)
+            throw Error("internal: a state capture was collected twice");
+        ps = std::move(ps_);
+        collected_ = true;
+    }
+
+  private:
+    ParticleSet<D> ps_;
+    bool collected_ = false;
+};
+
 template <int D> class Engine {
   public:
     virtual ~Engine() = default;
@@ -71,6 +104,15 @@ template <int D> class Engine {
     virtual void setState(const ParticleSet<D>& ps, const TimeState& ts) = 0;
     // Copies the current state to the host, in the particle order of setState (ids are carried).
     virtual void getState(ParticleSet<D>& ps, TimeState& ts) = 0;
+    // The current state as a capture to collect later (see StateCapture). The default downloads it now; the
+    // CUDA engine copies it on the device and to pinned host memory on a second stream, and returns at once.
+    // The engine may be advanced, and even destroyed, before the capture is collected.
+    virtual std::unique_ptr<StateCapture<D>> captureState() {
+        ParticleSet<D> ps;
+        TimeState ts;
+        getState(ps, ts);
+        return std::make_unique<HostStateCapture<D>>(std::move(ps), ts);
+    }
     // Advances until the time reaches tTarget (the last step is shortened to land on it exactly) or maxSteps
     // steps were taken, whichever comes first.
     virtual AdvanceResult advance(double tTarget, long maxSteps) = 0;

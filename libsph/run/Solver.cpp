@@ -42,7 +42,7 @@ template <int D> class TimeLoop {
         : opt_(opt), log_(log), start_(start) {}
 
     void run() {
-        auto t0 = Clock::now();
+        t0_ = Clock::now();
         dicts_ = readCaseDictionaries(opt_.caseDir);
         ParticleSet<D> ps;
         TimeState ts;
@@ -59,7 +59,7 @@ template <int D> class TimeLoop {
         engine->setState(ps, ts);
         engine->importCarried(carried);
         warnIfNotCarried(*engine, carried, ts);
-        double setupSeconds = seconds(t0);
+        double setupSeconds = seconds(t0_);
         fmt::print(log_, "Setup (dictionaries, state, engine start) = {:.3f} s\n\n", setupSeconds);
 
         series_.emplace(opt_.caseDir / "VTK" / (caseName(opt_.caseDir) + ".vtk.series"));
@@ -105,6 +105,7 @@ template <int D> class TimeLoop {
                     interrupted = true;
                     break;
                 }
+                finishPendingWrite(false); // log the previous write as soon as it is done
                 if (r.steps > 0 && chunkWall > 0) {
                     const double perStep = chunkWall / double(r.steps);
                     const double want =
@@ -114,33 +115,47 @@ template <int D> class TimeLoop {
             }
             double advanceSeconds = seconds(w0);
             stepsDone += intervalSteps;
-            engine->getState(ps, ts);
-            if (r.fault)
+            if (r.fault) {
+                engine->getState(ps, ts);
                 handleFault(ps, ts, r); // throws
-            CarriedState<D> carriedNow = engine->exportCarried();
-            if (removeFluidOutsideDomain<D>(ps, carriedNow, meta_, ts.time, removedTotal_, log_) > 0) {
-                engine->setState(ps, ts); // only then, and with the carried state put back after it
-                engine->importCarried(carriedNow);
             }
+            // Fluid outside the domain is removed before the write; the engine counts it without a download.
+            if (engine->fluidOutsideDomain() > 0)
+                removeBetweenWrites(*engine, ps, ts);
             const bool tooMany = tooManyRemoved();
             const int sig = gStopSignal.load(std::memory_order_relaxed);
-            // The files are written by a background task while the engine goes on to the next write time; the
-            // previous write must have finished (and its errors surface) first. A write before stopping is
-            // waited for, so it is complete (or its error reported) before the run ends.
-            finishPendingWrite();
-            pending_ = std::async(std::launch::async,
-                                  [this, snapshot = ps, carriedSnapshot = std::move(carriedNow), ts,
-                                   &series] { writeTime(snapshot, carriedSnapshot, ts, series); });
+            // The write overlaps the next steps: the engine captures its state (the CUDA engine: a
+            // device-side copy, the download on a second stream) and the writer task collects it, computes
+            // the diagnostics and writes the files. The previous write must have finished (its errors
+            // surface, its log lines come first) before the next is started; one before stopping is waited
+            // for.
+            auto c0 = Clock::now();
+            finishPendingWrite(true);
+            waitSeconds_ += seconds(c0);
+            auto c1 = Clock::now();
+            std::unique_ptr<StateCapture<D>> capture = engine->captureState();
+            ts = capture->timeState();
+            CarriedState<D> carriedNow = engine->exportCarried();
+            pending_.ts = ts;
+            pending_.progress = {intervalSteps, ps.size(),  advanceSeconds,
+                                 simStart,      cd.endTime, seconds(loopStart)};
+            pending_.done =
+                std::async(std::launch::async, [this, cap = std::move(capture),
+                                                carried = std::move(carriedNow), ts, &series]() mutable {
+                    ParticleSet<D> snapshot;
+                    cap->collect(snapshot);
+                    cap.reset();
+                    Diagnostics dg = computeDiagnostics(snapshot, settings_.params.g);
+                    writeTime(snapshot, carried, ts, series);
+                    lastGood_ =
+                        std::move(snapshot); // read by the solver thread only after this task is collected
+                    lastGoodTs_ = ts;
+                    return dg;
+                });
+            captureSeconds_ += seconds(c1);
+            ++writes_;
             if (tooMany || sig != 0)
-                finishPendingWrite();
-            lastGood_ = ps;
-            lastGoodTs_ = ts;
-            logWriteTime(log_, ts,
-                         {intervalSteps, ps.size(), advanceSeconds, simStart, cd.endTime, seconds(loopStart)},
-                         computeDiagnostics(ps, settings_.params.g));
-            fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0),
-                       std::round(seconds(t0)));
-            log_.flush(); // log.sphFoam is followed with tail -f
+                finishPendingWrite(true);
             if (tooMany)
                 throw Error(logOutOfDomainLimit(log_, removedTotal_, initialFluid_, cd.maxOutOfDomainFraction,
                                                 ts.time));
@@ -153,8 +168,12 @@ template <int D> class TimeLoop {
         double loopSeconds = seconds(loopStart);
         fmt::print(log_, "Steps = {}  particle-steps/s = {:.4g}  (setup {:.3f} s excluded)\n", stepsDone,
                    loopSeconds > 0 ? double(stepsDone) * double(ps.size()) / loopSeconds : 0.0, setupSeconds);
-        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\nEnd\n", seconds(t0),
-                   std::round(seconds(t0)));
+        // What the writes cost the time loop: capturing the states, and waiting for a write still running
+        // when the next was due (the writer thread slower than the steps between two writes).
+        fmt::print(log_, "Writes = {}  capture = {:.3f} s  waiting for the writer = {:.3f} s\n", writes_,
+                   captureSeconds_, waitSeconds_);
+        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\nEnd\n", seconds(t0_),
+                   std::round(seconds(t0_)));
     }
 
   private:
@@ -203,9 +222,18 @@ template <int D> class TimeLoop {
         reportFault<D>({opt_.caseDir, &settings_, &meta_, &lastGood_, lastGoodTs_, &bad, ts, r}, log_);
     }
 
-    void finishPendingWrite() {
-        if (pending_.valid())
-            pending_.get(); // rethrows a failed write
+    // Collects the write task (rethrowing a failed write) and logs its time; without wait only when it is
+    // done.
+    void finishPendingWrite(bool wait = true) {
+        if (!pending_.done.valid())
+            return;
+        if (!wait && pending_.done.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+            return;
+        const Diagnostics dg = pending_.done.get();
+        logWriteTime(log_, pending_.ts, pending_.progress, dg);
+        fmt::print(log_, "ExecutionTime = {:.3f} s  ClockTime = {:.0f} s\n\n", seconds(t0_),
+                   std::round(seconds(t0_)));
+        log_.flush(); // log.sphFoam is followed with tail -f
     }
 
     static double seconds(Clock::time_point a) {
@@ -241,7 +269,15 @@ template <int D> class TimeLoop {
     std::size_t initialFluid_ = 0;    // fluid particles of the seeded state
     std::size_t removedTotal_ = 0;    // fluid particles removed as out of domain, earlier runs included
     std::optional<VtkSeries> series_; // outlives pending_ (declared first, destroyed last)
-    std::future<void> pending_;
+    struct PendingWrite {
+        std::future<Diagnostics> done; // the write task: the diagnostics of the state it wrote
+        TimeState ts;
+        WriteProgress progress;
+    } pending_;
+    Clock::time_point t0_; // the start of run()
+    long writes_ = 0;
+    double captureSeconds_ = 0; // s, solver-thread time spent capturing states for the writes
+    double waitSeconds_ = 0;    // s, solver-thread time spent waiting for the previous write
 };
 
 } // namespace

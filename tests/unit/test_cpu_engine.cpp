@@ -1,6 +1,6 @@
 // The CPU reference engine: conservation of momentum and mass for an isolated fluid blob, energy bookkeeping,
 // determinism (run to run, across OpenMP thread counts, cell list against all pairs), landing on the target
-// time.
+// time, the state capture of the write path.
 #include "../common/CaseFixture.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 
@@ -277,4 +277,28 @@ TEST(CpuEngine, DamBreakMassConservedAndTargetTimeHit) {
         }
     // the column falls: gravity acts, momentum points down
     EXPECT_LT(d1.momentum[1], 0.0);
+}
+
+// The default state capture (the solver's write path): what it collects is getState's state at the capture,
+// also after the engine has gone on, and a second collect is an error.
+TEST(CpuEngine, CaptureHoldsTheStateOfItsMoment) {
+    const ThreadCount one(1);
+    const auto c = seedCaseInMemory<2>(test::sourceDir() / "cases" / "damBreakObstacle");
+    CpuEngine<2> eng(c.settings);
+    eng.setState(c.particles, TimeState{});
+    ASSERT_FALSE(eng.advance(1e9, 5).fault);
+    ParticleSet<2> now;
+    TimeState tsNow;
+    eng.getState(now, tsNow);
+    auto cap = eng.captureState();
+    EXPECT_EQ(cap->timeState().step, tsNow.step);
+    EXPECT_EQ(cap->timeState().time, tsNow.time);
+    ASSERT_FALSE(eng.advance(1e9, 5).fault);
+    ParticleSet<2> got;
+    cap->collect(got);
+    EXPECT_EQ(got.x[0], now.x[0]);
+    EXPECT_EQ(got.x[1], now.x[1]);
+    EXPECT_EQ(got.rho, now.rho);
+    EXPECT_EQ(got.id, now.id);
+    EXPECT_THROW(cap->collect(got), Error);
 }

@@ -2,6 +2,7 @@
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
 #include "engines/cuda/CudaEngineFactory.hpp"
+#include "engines/cuda/StateUnpack.cuh"
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -67,6 +68,7 @@ template <int D> CudaEngine<D>::~CudaEngine() {
 template <int D> void CudaEngine<D>::release() {
     if (graph_) cudaGraphExecDestroy(graph_);
     graph_ = nullptr;
+    capture_.reset(); // a capture in flight keeps its own buffers
     for (void* p : allocations_) cudaFree(p);
     allocations_.clear();
     for (void* p : {(void*)pinA_, (void*)pinB_, (void*)pinE_, (void*)pinSlot_})
@@ -133,6 +135,7 @@ template <int D> void CudaEngine<D>::allocate(int n) {
 template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
     if (ps.size() >= (1u << 31)) throw Error("the CUDA engine holds at most 2^31 particles");
     host_ = ps;
+    captureTemplate_ = std::make_shared<const ParticleSet<D>>(ps);
     v_.massFluid = v_.massBoundary = 0;
     // One mass per particle kind (as DualSPHysics): saves a load per neighbour.
     for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -368,17 +371,7 @@ template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts)
     SPH_CUDA(cudaMemcpyAsync(pinE_, v_.e, N * 4, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinSlot_, v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
     Control c = readControl();
-    for (std::size_t k = 0; k < N; ++k) {
-        std::size_t i = pinSlot_[k] & ~kBoundaryBit;
-        const float4 a = pinA_[k], b = pinB_[k];
-        const float xa[3] = {a.x, a.y, a.z}, va[3] = {b.x, b.y, b.z};
-        for (int d = 0; d < D; ++d) {
-            host_.x[d][i] = xa[d];
-            host_.v[d][i] = va[d];
-        }
-        host_.rho[i] = a.w;
-        host_.e[i] = pinE_[k];
-    }
+    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N}, host_);
     ps = host_;
     ts.time = c.t;
     ts.step = c.step;

@@ -1,13 +1,16 @@
 #pragma once
 // The CUDA engine: float state in cell-sorted structure-of-arrays on the device, a counting sort re-run only
-// when the Verlet skin is used up, the time step reduced and consumed on the device, and the steps between two
-// host checks captured as one CUDA graph.
+// when the Verlet skin is used up, the time step reduced and consumed on the device, and the steps between
+// two host checks captured as one CUDA graph.
 #include "engines/Engine.hpp"
 #include "engines/cuda/DeviceView.cuh"
 #include <cuda_runtime.h>
+#include <memory>
 #include <vector>
 
 namespace sph::cuda {
+
+struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers of captureState
 
 template <int D> class CudaEngine final : public Engine<D> {
   public:
@@ -16,6 +19,9 @@ template <int D> class CudaEngine final : public Engine<D> {
     std::string name() const override { return "cuda"; }
     void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
     void getState(ParticleSet<D>& ps, TimeState& ts) override;
+    // A device-side copy of the state, then its copy to pinned memory on a second stream
+    // (CudaStateCapture.cu).
+    std::unique_ptr<StateCapture<D>> captureState() override;
     AdvanceResult advance(double tTarget, long maxSteps) override;
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override { return n_ ? double(deviceBytes_) / double(n_) : 0.0; }
@@ -56,6 +62,8 @@ template <int D> class CudaEngine final : public Engine<D> {
     std::vector<void*> allocations_;
     Control* hostCtrl_ = nullptr; // pinned
     ParticleSet<D> host_;         // the set given to setState: masses, kinds, ids and the output buffers
+    std::shared_ptr<const ParticleSet<D>> captureTemplate_; // the same, shared with captures in flight
+    std::shared_ptr<CaptureBuffers> capture_;               // reused while no capture holds it
     float4 *pinA_ = nullptr, *pinB_ = nullptr;
     float* pinE_ = nullptr;
     std::uint32_t* pinSlot_ = nullptr;

@@ -1,0 +1,119 @@
+// Output overlapped with the steps (issue 3): at a write time the CUDA engine copies its state on the device
+// (ordered after the last step on the engine stream, ~40 B per particle at device bandwidth), and a second
+// stream copies that snapshot to pinned host memory while the engine stream goes on with the next steps. The
+// writer thread waits for the copy and unpacks it (StateUnpack.cuh) off the solver thread.
+#include "engines/cuda/CudaCheck.hpp"
+#include "engines/cuda/CudaEngine.cuh"
+#include "engines/cuda/StateUnpack.cuh"
+#include <utility>
+
+namespace sph::cuda {
+
+// Owned jointly by the engine (which reuses it while no capture holds it) and the capture in flight, so a
+// capture stays valid when the engine re-allocates (particles removed) or is destroyed before collection.
+struct CaptureBuffers {
+    std::size_t n = 0;
+    float4 *dA = nullptr, *dB = nullptr; // device snapshot
+    float* dE = nullptr;
+    std::uint32_t* dSlot = nullptr;
+    float4 *hA = nullptr, *hB = nullptr; // pinned host copy
+    float* hE = nullptr;
+    std::uint32_t* hSlot = nullptr;
+    cudaStream_t copyStream = nullptr;
+    cudaEvent_t taken = nullptr, copied = nullptr;
+    long long hostStep_ = -1; // for SPH_CUDA's messages
+
+    explicit CaptureBuffers(std::size_t count, long long step) : n(count), hostStep_(step) {
+        SPH_CUDA(cudaStreamCreateWithFlags(&copyStream, cudaStreamNonBlocking));
+        SPH_CUDA(cudaEventCreateWithFlags(&taken, cudaEventDisableTiming));
+        SPH_CUDA(cudaEventCreateWithFlags(&copied, cudaEventDisableTiming));
+        SPH_CUDA(cudaMalloc(&dA, n * 16));
+        SPH_CUDA(cudaMalloc(&dB, n * 16));
+        SPH_CUDA(cudaMalloc(&dE, n * 4));
+        SPH_CUDA(cudaMalloc(&dSlot, n * 4));
+        SPH_CUDA(cudaMallocHost(&hA, n * 16));
+        SPH_CUDA(cudaMallocHost(&hB, n * 16));
+        SPH_CUDA(cudaMallocHost(&hE, n * 4));
+        SPH_CUDA(cudaMallocHost(&hSlot, n * 4));
+    }
+    ~CaptureBuffers() { // no throw: freeing after a failed constructor or during unwinding
+        for (void* p : {(void*)dA, (void*)dB, (void*)dE, (void*)dSlot})
+            if (p)
+                cudaFree(p);
+        for (void* p : {(void*)hA, (void*)hB, (void*)hE, (void*)hSlot})
+            if (p)
+                cudaFreeHost(p);
+        if (taken)
+            cudaEventDestroy(taken);
+        if (copied)
+            cudaEventDestroy(copied);
+        if (copyStream)
+            cudaStreamDestroy(copyStream);
+    }
+    CaptureBuffers(const CaptureBuffers&) = delete;
+    CaptureBuffers& operator=(const CaptureBuffers&) = delete;
+};
+
+namespace {
+
+template <int D> class CudaStateCapture final : public StateCapture<D> {
+  public:
+    CudaStateCapture(std::shared_ptr<CaptureBuffers> b, std::shared_ptr<const ParticleSet<D>> templ,
+                     const TimeState& ts)
+        : StateCapture<D>(ts), b_(std::move(b)), templ_(std::move(templ)), hostStep_(ts.step) {}
+
+    void collect(ParticleSet<D>& ps) override {
+        if (!b_)
+            throw Error("internal: a CUDA state capture was collected twice");
+        SPH_CUDA(cudaEventSynchronize(b_->copied));
+        ps = *templ_; // masses, kinds, ids (and sizes); the rest is overwritten
+        unpackDeviceState<D>({b_->hA, b_->hB, b_->hE, b_->hSlot, b_->n}, ps);
+        b_.reset(); // the engine may reuse the buffers from now on
+    }
+
+  private:
+    std::shared_ptr<CaptureBuffers> b_;
+    std::shared_ptr<const ParticleSet<D>> templ_;
+    long long hostStep_;
+};
+
+} // namespace
+
+template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() {
+    const std::size_t N = std::size_t(n_);
+    // A capture still held (not yet collected) keeps its buffers; this one gets new ones.
+    // Where the card has no room for the ~80 B per particle of the snapshot (device and pinned), the state is
+    // downloaded now instead: slower output, the same result.
+    if (!capture_ || capture_->n != N || capture_.use_count() > 1) {
+        capture_.reset();
+        try {
+            capture_ = std::make_shared<CaptureBuffers>(N, hostStep_);
+        } catch (const Error&) {
+            (void)cudaGetLastError(); // an out-of-memory error is not sticky; clear it
+            return Engine<D>::captureState();
+        }
+    }
+    CaptureBuffers& b = *capture_;
+    SPH_CUDA(cudaMemcpyAsync(b.dA, v_.A, N * 16, cudaMemcpyDeviceToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(b.dB, v_.B, N * 16, cudaMemcpyDeviceToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(b.dE, v_.e, N * 4, cudaMemcpyDeviceToDevice, stream_));
+    SPH_CUDA(cudaMemcpyAsync(b.dSlot, v_.slot, N * 4, cudaMemcpyDeviceToDevice, stream_));
+    SPH_CUDA(cudaEventRecord(b.taken, stream_));
+    SPH_CUDA(cudaStreamWaitEvent(b.copyStream, b.taken, 0));
+    SPH_CUDA(cudaMemcpyAsync(b.hA, b.dA, N * 16, cudaMemcpyDeviceToHost, b.copyStream));
+    SPH_CUDA(cudaMemcpyAsync(b.hB, b.dB, N * 16, cudaMemcpyDeviceToHost, b.copyStream));
+    SPH_CUDA(cudaMemcpyAsync(b.hE, b.dE, N * 4, cudaMemcpyDeviceToHost, b.copyStream));
+    SPH_CUDA(cudaMemcpyAsync(b.hSlot, b.dSlot, N * 4, cudaMemcpyDeviceToHost, b.copyStream));
+    SPH_CUDA(cudaEventRecord(b.copied, b.copyStream));
+    const Control c = readControl(); // waits for the device-side copy only (the engine stream is idle)
+    TimeState ts;
+    ts.time = c.t;
+    ts.step = c.step;
+    ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
+    return std::make_unique<CudaStateCapture<D>>(capture_, captureTemplate_, ts);
+}
+
+template std::unique_ptr<StateCapture<2>> CudaEngine<2>::captureState();
+template std::unique_ptr<StateCapture<3>> CudaEngine<3>::captureState();
+
+} // namespace sph::cuda

@@ -1,0 +1,35 @@
+#pragma once
+// The CUDA engine's state as it arrives in pinned host memory (cell-sorted float4 arrays) into the double,
+// setState-ordered host set: used by getState and by the captures that the writer thread collects.
+#include "engines/cuda/DeviceView.cuh"
+#include "particles/ParticleSet.hpp"
+#include <cstddef>
+#include <cstdint>
+#include <cuda_runtime.h>
+
+namespace sph::cuda {
+
+struct PinnedState {
+    const float4* A;           // x, y, z, rho
+    const float4* B;           // vx, vy, vz, p/rho^2
+    const float* e;            // J/kg
+    const std::uint32_t* slot; // index in the setState set, bit 31 marking boundary particles
+    std::size_t n;
+};
+
+// Scatters h into ps (already sized, with masses, kinds and ids): positions, velocities, densities, energies.
+template <int D> void unpackDeviceState(const PinnedState& h, ParticleSet<D>& ps) {
+    for (std::size_t k = 0; k < h.n; ++k) {
+        const std::size_t i = h.slot[k] & ~kBoundaryBit;
+        const float4 a = h.A[k], b = h.B[k];
+        const float xa[3] = {a.x, a.y, a.z}, va[3] = {b.x, b.y, b.z};
+        for (int d = 0; d < D; ++d) {
+            ps.x[d][i] = xa[d];
+            ps.v[d][i] = va[d];
+        }
+        ps.rho[i] = a.w;
+        ps.e[i] = h.e[k];
+    }
+}
+
+} // namespace sph::cuda
