@@ -29,7 +29,7 @@ if has sanitize; then
   for tool in ${SANITIZE_TOOLS:-memcheck racecheck initcheck}; do
     for part in ${SANITIZE_PARTS:-engine restart}; do
       filter='CudaNeighbours.MatchBruteForce2D:CudaEngine.AgreesWithCpuIn3D:CudaEngine.AgreesWithCpuMdbcHydrostaticTank'
-      [[ $part == restart ]] && filter='CudaRestart.*'
+      [[ $part == restart ]] && filter='CudaRestart.*:CudaCapture.*'
       compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-$part.log" 2>&1
       rc=$?
       echo "$tool $part rc=$rc : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-$part.log" | tail -1)"
