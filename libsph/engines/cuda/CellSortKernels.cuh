@@ -2,43 +2,128 @@
 // Sorting particles by cell on the device (a counting sort: count, scan, scatter), then reordering every
 // per-particle array with the same permutation so neighbour reads of one cell row are contiguous.
 // All kernels return at once unless ctrl->needSort is set. The sort opens every captured graph; a step that
-// uses up the skin sets needSort, which halts the graph's remaining steps until the next graph sorts. Within a cell, particles are ordered by slot, which makes the
-// order - and so every summation order - independent of atomic timing: runs are reproducible.
+// uses up the skin sets needSort, which halts the graph's remaining steps until the next graph sorts. Within
+// a cell, particles are ordered by slot, which makes the order - and so every summation order - independent
+// of atomic timing: runs are reproducible.
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/StepKernels.cuh"
+#include <algorithm>
+#include <cub/block/block_load.cuh>
+#include <cub/block/block_scan.cuh>
+#include <cub/block/block_store.cuh>
 
 namespace sph::cuda {
 
-__device__ __forceinline__ bool sortSkipped(const Control* c) { return !c->needSort || c->done || c->fault; }
-
-template <int D>
-__global__ void kSortAssign(DeviceView<D> v, std::uint32_t* cellOf, std::uint32_t* rank) {
-    if (sortSkipped(v.ctrl)) return;
-    int i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= v.n) return;
-    std::uint32_t c = std::uint32_t(v.grid.cellOf(xyz<D>(v.A[i])));
-    cellOf[i] = c;
-    rank[i] = atomicAdd(&v.cellCount[c], 1u);
+__device__ __forceinline__ bool sortSkipped(const Control* c) {
+    return !c->needSort || c->done || c->fault;
 }
 
-// After the exclusive scan of cellCount into cellStartNew: place each particle, publish the new cell table
-// and clear the counts for the next sort.
+// The cell table is one array of numCells + 1 entries, counted, scanned and published in place: kSortClear
+// zeroes it, kSortAssign counts each cell's particles into it, the three scan kernels turn the counts into
+// the cells' first entries (the last entry becomes n). Every kernel returns at once when no sort is due, so
+// the table of the last sort stays valid between sorts; CUB's device scan cannot be skipped that way inside a
+// captured graph, which is why the scan is written here (with CUB's block primitives). One table instead of
+// separate count, scan and published arrays saves 8 B per cell (bench/NOTES.md v8).
+constexpr int kScanThreads = 256, kScanItems = 16;
+constexpr int kScanTile = kScanThreads * kScanItems; // entries per block
+inline int scanTiles(long long count) {
+    return int((count + kScanTile - 1) / kScanTile);
+}
+
+__global__ void kSortClear(const Control* ctrl, std::uint32_t* table, int count) {
+    if (sortSkipped(ctrl))
+        return;
+    for (long long i = blockIdx.x * (long long)blockDim.x + threadIdx.x; i < count;
+         i += (long long)gridDim.x * blockDim.x)
+        table[i] = 0;
+}
+
+template <int D> __global__ void kSortAssign(DeviceView<D> v, std::uint32_t* cellOf, std::uint32_t* rank) {
+    if (sortSkipped(v.ctrl))
+        return;
+    int i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= v.n)
+        return;
+    std::uint32_t c = std::uint32_t(v.grid.cellOf(xyz<D>(v.A[i])));
+    cellOf[i] = c;
+    rank[i] = atomicAdd(&v.cellStart[c], 1u);
+}
+
+// Exclusive scan of each tile of kScanTile entries, in place; the tile's total to tileSum[tile].
+__global__ void __launch_bounds__(kScanThreads)
+    kScanTilesInPlace(const Control* ctrl, std::uint32_t* data, int count, std::uint32_t* tileSum) {
+    if (sortSkipped(ctrl))
+        return;
+    using Load = cub::BlockLoad<std::uint32_t, kScanThreads, kScanItems, cub::BLOCK_LOAD_WARP_TRANSPOSE>;
+    using Store = cub::BlockStore<std::uint32_t, kScanThreads, kScanItems, cub::BLOCK_STORE_WARP_TRANSPOSE>;
+    using Scan = cub::BlockScan<std::uint32_t, kScanThreads>;
+    __shared__ union {
+        typename Load::TempStorage load;
+        typename Store::TempStorage store;
+        typename Scan::TempStorage scan;
+    } tmp;
+    const long long base = (long long)blockIdx.x * kScanTile;
+    const int valid = int(std::min<long long>(kScanTile, count - base));
+    std::uint32_t items[kScanItems];
+    Load(tmp.load).Load(data + base, items, valid, 0u);
+    __syncthreads();
+    std::uint32_t total = 0;
+    Scan(tmp.scan).ExclusiveSum(items, items, total);
+    __syncthreads();
+    Store(tmp.store).Store(data + base, items, valid);
+    if (threadIdx.x == 0)
+        tileSum[blockIdx.x] = total;
+}
+
+// Exclusive scan of the tile totals by one block, kScanTile at a time with a running carry.
+__global__ void __launch_bounds__(kScanThreads)
+    kScanTileSums(const Control* ctrl, std::uint32_t* tileSum, int tiles) {
+    if (sortSkipped(ctrl))
+        return;
+    using Scan = cub::BlockScan<std::uint32_t, kScanThreads>;
+    __shared__ typename Scan::TempStorage tmp;
+    std::uint32_t carry = 0;
+    for (int base = 0; base < tiles; base += kScanThreads) {
+        const int i = base + threadIdx.x;
+        std::uint32_t x = i < tiles ? tileSum[i] : 0u, total = 0;
+        Scan(tmp).ExclusiveSum(x, x, total);
+        __syncthreads();
+        if (i < tiles)
+            tileSum[i] = x + carry;
+        carry += total;
+    }
+}
+
+// Adds each tile's offset: the table now holds each cell's first entry.
+__global__ void __launch_bounds__(kScanThreads)
+    kAddTileOffsets(const Control* ctrl, std::uint32_t* data, int count, const std::uint32_t* tileSum) {
+    if (sortSkipped(ctrl))
+        return;
+    const std::uint32_t offset = tileSum[blockIdx.x];
+    const long long base = (long long)blockIdx.x * kScanTile;
+    for (int k = threadIdx.x; k < kScanTile; k += kScanThreads)
+        if (base + k < count)
+            data[base + k] += offset;
+}
+
+// Places each particle at its cell's first entry plus its rank.
 template <int D>
 __global__ void kSortScatter(DeviceView<D> v, const std::uint32_t* cellOf, const std::uint32_t* rank,
-                             std::uint32_t* perm, int numCells) {
-    if (sortSkipped(v.ctrl)) return;
+                             std::uint32_t* perm) {
+    if (sortSkipped(v.ctrl))
+        return;
     int i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < v.n) perm[v.cellStartNew[cellOf[i]] + rank[i]] = std::uint32_t(i);
-    if (i <= numCells) v.cellStart[i] = v.cellStartNew[i];
-    if (i < numCells) v.cellCount[i] = 0;
+    if (i < v.n)
+        perm[v.cellStart[cellOf[i]] + rank[i]] = std::uint32_t(i);
 }
 
 // Insertion sort of each cell's entries by slot: cells hold a few tens of particles.
-template <int D>
-__global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCells) {
-    if (sortSkipped(v.ctrl)) return;
+template <int D> __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCells) {
+    if (sortSkipped(v.ctrl))
+        return;
     int c = blockIdx.x * blockDim.x + threadIdx.x;
-    if (c >= numCells) return;
+    if (c >= numCells)
+        return;
     std::uint32_t b = v.cellStart[c], e = v.cellStart[c + 1];
     for (std::uint32_t k = b + 1; k < e; ++k) {
         std::uint32_t p = perm[k], key = v.slot[p] & ~kBoundaryBit;
@@ -52,24 +137,30 @@ __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCe
 }
 
 __global__ void kSortDone(Control* c) {
-    if (!c->needSort || c->done || c->fault) return;
+    if (!c->needSort || c->done || c->fault)
+        return;
     c->needSort = 0;
     c->sinceSort = 0.f;
 }
 
 template <class T>
 __global__ void kGather(const Control* ctrl, int n, const std::uint32_t* perm, const T* src, T* tmp) {
-    if (sortSkipped(ctrl)) return;
+    if (sortSkipped(ctrl))
+        return;
     int k = blockIdx.x * blockDim.x + threadIdx.x;
-    if (k < n) tmp[k] = src[perm[k]];
+    if (k < n)
+        tmp[k] = src[perm[k]];
 }
 
 template <class T> __global__ void kCopyBack(const Control* ctrl, int n, const T* tmp, T* dst, T* alsoTo) {
-    if (sortSkipped(ctrl)) return;
+    if (sortSkipped(ctrl))
+        return;
     int k = blockIdx.x * blockDim.x + threadIdx.x;
-    if (k >= n) return;
+    if (k >= n)
+        return;
     dst[k] = tmp[k];
-    if (alsoTo) alsoTo[k] = tmp[k];
+    if (alsoTo)
+        alsoTo[k] = tmp[k];
 }
 
 // Test hook: every candidate within radius, as slots, for comparing against the CPU neighbour list.
@@ -77,15 +168,19 @@ template <int D>
 __global__ void kNeighbourCounts(DeviceView<D> v, float radius2, std::uint32_t* count, std::uint32_t* offsets,
                                  std::uint32_t* out) {
     int i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= v.n) return;
+    if (i >= v.n)
+        return;
     Vec<D, float> xi = xyz<D>(v.A[i]);
     std::uint32_t c = 0, base = offsets ? offsets[i] : 0;
     forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, xi, [&](std::uint32_t j) {
-        if (j == std::uint32_t(i) || norm2(xi - xyz<D>(v.A[j])) >= radius2) return;
-        if (out) out[base + c] = v.slot[j] & ~kBoundaryBit;
+        if (j == std::uint32_t(i) || norm2(xi - xyz<D>(v.A[j])) >= radius2)
+            return;
+        if (out)
+            out[base + c] = v.slot[j] & ~kBoundaryBit;
         ++c;
     });
-    if (count) count[i] = c;
+    if (count)
+        count[i] = c;
 }
 
 } // namespace sph::cuda

@@ -6,25 +6,28 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cub/device/device_scan.cuh>
 #include <fmt/format.h>
 
 namespace sph::cuda {
 
 namespace {
 constexpr int kBlock = 128;
-int blocks(long long n) { return int((n + kBlock - 1) / kBlock); }
+int blocks(long long n) {
+    return int((n + kBlock - 1) / kBlock);
+}
 
 template <int D> SphParams<D, float> toFloat(const SphParams<D, double>& p) {
     SphParams<D, float> f;
-    f.kernel = {p.kernel.type, float(p.kernel.h), float(p.kernel.invH2), float(p.kernel.sigma), float(p.kernel.radius)};
+    f.kernel = {p.kernel.type, float(p.kernel.h), float(p.kernel.invH2), float(p.kernel.sigma),
+                float(p.kernel.radius)};
     f.eos = {float(p.eos.rho0), float(p.eos.B), float(p.eos.gamma), float(p.eos.c0)};
     f.alpha = float(p.alpha);
     f.beta = float(p.beta);
     f.eta2 = float(p.eta2);
     f.xsphEps = float(p.xsphEps);
     f.lj = {float(p.lj.D), p.lj.p1, p.lj.p2, float(p.lj.r0)};
-    for (int k = 0; k < D; ++k) f.g[k] = float(p.g[k]);
+    for (int k = 0; k < D; ++k)
+        f.g[k] = float(p.g[k]);
     f.densityDiffusion = p.densityDiffusion;
     f.delta = float(p.delta);
     f.viscosity = p.viscosity;
@@ -41,10 +44,12 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     const double reach = std::max(s.params.kernel.radius, s.params.lj.r0);
     const double skin = s.verletSkin * reach;
     // Cells (reach + skin) / R wide with a stencil of R cells each way: pairs within reach now were within
-    // reach + skin at the last sort. R = 2: fewer candidates per particle (measured faster in 2D and 3D, NOTES.md).
-    // SPHFOAM_CELLS_PER_REACH=1 selects cells one reach wide (less cell-table memory).
-    v_.cellsPerReach = 2;
-    if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH")) v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
+    // reach + skin at the last sort. R = 3: fewer candidates per particle than R = 2 (-13 % in 2D, -19 % in
+    // 3D; measured +20 % and +10 % in speed, bench/NOTES.md v6), affordable since the cell table is one array
+    // (4 B per cell, v8). SPHFOAM_CELLS_PER_REACH=1 or 2 selects larger cells (less cell-table memory).
+    v_.cellsPerReach = 3;
+    if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH"))
+        v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
                                      (reach + skin) / v_.cellsPerReach * (1 + 1e-5)); // float-rounding margin
     numCells_ = int(v_.grid.numCells());
@@ -61,18 +66,23 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
 
 template <int D> CudaEngine<D>::~CudaEngine() {
     release();
-    if (hostCtrl_) cudaFreeHost(hostCtrl_);
-    if (stream_) cudaStreamDestroy(stream_);
+    if (hostCtrl_)
+        cudaFreeHost(hostCtrl_);
+    if (stream_)
+        cudaStreamDestroy(stream_);
 }
 
 template <int D> void CudaEngine<D>::release() {
-    if (graph_) cudaGraphExecDestroy(graph_);
+    if (graph_)
+        cudaGraphExecDestroy(graph_);
     graph_ = nullptr;
     capture_.reset(); // a capture in flight keeps its own buffers
-    for (void* p : allocations_) cudaFree(p);
+    for (void* p : allocations_)
+        cudaFree(p);
     allocations_.clear();
     for (void* p : {(void*)pinA_, (void*)pinB_, (void*)pinE_, (void*)pinSlot_})
-        if (p) cudaFreeHost(p);
+        if (p)
+            cudaFreeHost(p);
     pinA_ = pinB_ = nullptr;
     pinE_ = nullptr;
     pinSlot_ = nullptr;
@@ -85,18 +95,18 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     n_ = n;
     const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
     const std::size_t N = std::size_t(n), C = std::size_t(numCells_) + 1;
-    SPH_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, scanTempBytes_, (std::uint32_t*)nullptr,
-                                           (std::uint32_t*)nullptr, int(C)));
+    const std::size_t tiles = std::size_t(scanTiles((long long)C));
     // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), and either the
-    // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 104 B, plus the cells.
-    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32) + 3 * C * 4 + scanTempBytes_ + sizeof(Control);
+    // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 104 B, plus the cell
+    // table (4 B per cell).
+    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32) + C * 4 + tiles * 4 + sizeof(Control);
     std::size_t freeB = 0, totalB = 0;
     SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
     if (need > freeB)
-        throw Error(fmt::format(fmt::runtime("the case needs {:.2f} GiB of GPU memory for {} particles ({:.0f} B each) but the "
-                                "card has {:.2f} GiB free of {:.2f} GiB"),
-                                need / 1073741824.0, n, double(need) / double(n), freeB / 1073741824.0,
-                                totalB / 1073741824.0));
+        throw Error(fmt::format(
+            fmt::runtime("the case needs {:.2f} GiB of GPU memory for {} particles ({:.0f} B each) but the "
+                         "card has {:.2f} GiB free of {:.2f} GiB"),
+            need / 1073741824.0, n, double(need) / double(n), freeB / 1073741824.0, totalB / 1073741824.0));
     auto alloc = [&](std::size_t bytes) {
         void* p = nullptr;
         SPH_CUDA(cudaMalloc(&p, bytes));
@@ -120,12 +130,10 @@ template <int D> void CudaEngine<D>::allocate(int n) {
     // keeps that gather from reading uninitialised memory (compute-sanitizer initcheck).
     SPH_CUDA(cudaMemset(extra, 0, N * 32));
     v_.cellStart = (std::uint32_t*)alloc(C * 4);
-    v_.cellCount = (std::uint32_t*)alloc(C * 4);
-    v_.cellStartNew = (std::uint32_t*)alloc(C * 4);
-    scanTemp_ = alloc(std::max<std::size_t>(scanTempBytes_, 16));
+    v_.scanTileSum = (std::uint32_t*)alloc(std::max<std::size_t>(tiles, 1) * 4);
     v_.ctrl = (Control*)alloc(sizeof(Control));
     outsideCount_ = (unsigned*)alloc(sizeof(unsigned));
-    SPH_CUDA(cudaMemset(v_.cellCount, 0, C * 4));
+    SPH_CUDA(cudaMemset(v_.cellStart, 0, C * 4));
     SPH_CUDA(cudaMallocHost(&pinA_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinB_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinE_, N * 4));
@@ -133,17 +141,19 @@ template <int D> void CudaEngine<D>::allocate(int n) {
 }
 
 template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
-    if (ps.size() >= (1u << 31)) throw Error("the CUDA engine holds at most 2^31 particles");
+    if (ps.size() >= (1u << 31))
+        throw Error("the CUDA engine holds at most 2^31 particles");
     host_ = ps;
     captureTemplate_ = std::make_shared<const ParticleSet<D>>(ps);
     v_.massFluid = v_.massBoundary = 0;
     // One mass per particle kind (as DualSPHysics): saves a load per neighbour.
     for (std::size_t i = 0; i < ps.size(); ++i) {
         float& m = ps.kind[i] == ParticleKind::fluid ? v_.massFluid : v_.massBoundary;
-        if (m == 0) m = float(ps.m[i]);
+        if (m == 0)
+            m = float(ps.m[i]);
         else if (std::abs(m - ps.m[i]) > 1e-6 * std::abs(ps.m[i]))
-            throw Error("the CUDA engine needs one mass per particle kind; particle " + std::to_string(ps.id[i]) +
-                        " differs");
+            throw Error("the CUDA engine needs one mass per particle kind; particle " +
+                        std::to_string(ps.id[i]) + " differs");
     }
     allocate(int(ps.size()));
     uploadGhosts(ps);
@@ -174,7 +184,8 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     SPH_CUDA(cudaStreamSynchronize(stream_));
     hostStep_ = ts.step;
     lastDt_ = ts.deltaT > 0 ? ts.deltaT : s_.deltaT;
-    // Enough threads to keep every SM busy: one per particle for large cases, up to a warp per particle for small.
+    // Enough threads to keep every SM busy: one per particle for large cases, up to a warp per particle for
+    // small.
     int dev = 0, sms = 132;
     SPH_CUDA(cudaGetDevice(&dev));
     SPH_CUDA(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
@@ -184,11 +195,13 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     threadsPerParticle_ = 1;
     if ((long long)n_ * 2 < wanted) {
         threadsPerParticle_ = D == 2 ? 4 : 8;
-        while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted) threadsPerParticle_ *= 2;
+        while (threadsPerParticle_ < 32 && (long long)n_ * threadsPerParticle_ * 2 <= wanted)
+            threadsPerParticle_ *= 2;
     }
     if (const char* env = std::getenv("SPHFOAM_TPP")) {
         int t = std::atoi(env);
-        if (t == 1 || t == 4 || t == 8 || t == 16 || t == 32) threadsPerParticle_ = t;
+        if (t == 1 || t == 4 || t == 8 || t == 16 || t == 32)
+            threadsPerParticle_ = t;
     }
     buildGraph();
 }
@@ -201,9 +214,14 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     auto* perm = rank + n;
     auto* tmp1 = perm + n;
     auto* tmp4 = (float4*)(scratch + 16 * std::size_t(n));
+    const int tiles = scanTiles((long long)C + 1);
+    kSortClear<<<std::min(blocks((long long)C + 1), 4096), kBlock, 0, stream_>>>(v_.ctrl, v_.cellStart,
+                                                                                 C + 1);
     kSortAssign<D><<<blocks(n), kBlock, 0, stream_>>>(v_, cellOf, rank);
-    SPH_CUDA(cub::DeviceScan::ExclusiveSum(scanTemp_, scanTempBytes_, v_.cellCount, v_.cellStartNew, C + 1, stream_));
-    kSortScatter<D><<<blocks(std::max(n, C + 1)), kBlock, 0, stream_>>>(v_, cellOf, rank, perm, C);
+    kScanTilesInPlace<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
+    kScanTileSums<<<1, kScanThreads, 0, stream_>>>(v_.ctrl, v_.scanTileSum, tiles);
+    kAddTileOffsets<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
+    kSortScatter<D><<<blocks(n), kBlock, 0, stream_>>>(v_, cellOf, rank, perm);
     kSortWithinCells<D><<<blocks(C), kBlock, 0, stream_>>>(v_, perm, C);
     auto permute4 = [&](float4* a, float4* also) {
         kGather<float4><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp4);
@@ -247,18 +265,24 @@ bool forceGenericOnly() {
 
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
-    static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce, int onlyIf) {
+    static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce,
+                    int onlyIf) {
         if constexpr (TPP == 1) {
             const auto& p = v.prm;
             const bool generic = forceGenericOnly();
             switch (forceMinBlocks()) {
-            case 10: kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
-            case 12: kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf); break;
+            case 10:
+                kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                break;
+            case 12:
+                kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                break;
             default:
                 if (!generic && BenchScheme::matches(p))
                     kForceThread<D, 1, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
                 else if (!generic && BenchNoDiffusionScheme::matches(p))
-                    kForceThread<D, 1, BenchNoDiffusionScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                    kForceThread<D, 1, BenchNoDiffusionScheme>
+                        <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
                 else if (!generic && DbcScheme::matches(p))
                     kForceThread<D, 1, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
                 else if (!generic && SeedScheme::matches(p))
@@ -272,12 +296,11 @@ template <int D, int TPP> struct ForceLaunch {
     }
 };
 
-template <int D>
-template <int TPP>
-void CudaEngine<D>::enqueueStepWith() {
+template <int D> template <int TPP> void CudaEngine<D>::enqueueStepWith() {
     using F = ForceLaunch<D, TPP>;
-    if (s_.integrator != IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
-        enqueueMdbc(); // mDBC: the boundary densities before every evaluation of the rates
+    if (s_.integrator !=
+        IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
+        enqueueMdbc();              // mDBC: the boundary densities before every evaluation of the rates
         F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0);
         kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
         kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
@@ -300,11 +323,21 @@ void CudaEngine<D>::enqueueStepWith() {
 
 template <int D> void CudaEngine<D>::enqueueStep() {
     switch (threadsPerParticle_) {
-    case 1: enqueueStepWith<1>(); break;
-    case 4: enqueueStepWith<4>(); break;
-    case 8: enqueueStepWith<8>(); break;
-    case 16: enqueueStepWith<16>(); break;
-    default: enqueueStepWith<32>(); break;
+    case 1:
+        enqueueStepWith<1>();
+        break;
+    case 4:
+        enqueueStepWith<4>();
+        break;
+    case 8:
+        enqueueStepWith<8>();
+        break;
+    case 16:
+        enqueueStepWith<16>();
+        break;
+    default:
+        enqueueStepWith<32>();
+        break;
     }
 }
 
@@ -312,7 +345,8 @@ template <int D> void CudaEngine<D>::buildGraph() {
     cudaGraph_t graph;
     SPH_CUDA(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     enqueueSort();
-    for (int k = 0; k < stepsPerGraph_; ++k) enqueueStep();
+    for (int k = 0; k < stepsPerGraph_; ++k)
+        enqueueStep();
     SPH_CUDA(cudaStreamEndCapture(stream_, &graph));
     SPH_CUDA(cudaGraphInstantiate(&graph_, graph, 0));
     SPH_CUDA(cudaGraphDestroy(graph));
@@ -343,10 +377,12 @@ template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSt
         double est = lastDt_ > 0 ? (tTarget - c.t) / lastDt_ : 1.0;
         long want = std::clamp<long>(long(est * 1.05) + 1, 1, limit - c.stepsThisCall + 1);
         int launches = int(std::clamp<long>((want + stepsPerGraph_ - 1) / stepsPerGraph_, 1, 400));
-        for (int k = 0; k < launches; ++k) SPH_CUDA(cudaGraphLaunch(graph_, stream_));
+        for (int k = 0; k < launches; ++k)
+            SPH_CUDA(cudaGraphLaunch(graph_, stream_));
         c = readControl();
         hostStep_ = c.step;
-        if (c.stepsThisCall > 0) lastDt_ = std::max(1e-30, double(c.dt));
+        if (c.stepsThisCall > 0)
+            lastDt_ = std::max(1e-30, double(c.dt));
     }
     res.steps = long(c.step - startStep);
     if (c.fault) {
@@ -356,10 +392,12 @@ template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSt
                            : c.fault == kFaultDensity ? "density out of band"
                                                       : "time step below the floor";
         if (c.fault == kFaultDeltaT)
-            res.faultMessage = fmt::format(fmt::runtime("{}: {:.3g} s < {:.3g} s"), what, c.faultValue, s_.minDeltaT);
+            res.faultMessage =
+                fmt::format(fmt::runtime("{}: {:.3g} s < {:.3g} s"), what, c.faultValue, s_.minDeltaT);
         else
-            res.faultMessage = fmt::format(fmt::runtime("{} at particle id {} (rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])"), what,
-                                           host_.id[slot], c.faultValue, v_.step.rhoMin, v_.step.rhoMax);
+            res.faultMessage =
+                fmt::format(fmt::runtime("{} at particle id {} (rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])"),
+                            what, host_.id[slot], c.faultValue, v_.step.rhoMin, v_.step.rhoMax);
     }
     return res;
 }
@@ -401,9 +439,11 @@ template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbou
     std::vector<std::uint32_t> count(N), offsets(N + 1, 0);
     std::uint32_t *dCount = nullptr, *dOff = nullptr, *dOut = nullptr;
     SPH_CUDA(cudaMalloc(&dCount, N * 4));
-    kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), dCount, nullptr, nullptr);
+    kNeighbourCounts<D>
+        <<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), dCount, nullptr, nullptr);
     copy(count.data(), dCount, N * 4, cudaMemcpyDeviceToHost);
-    for (std::size_t k = 0; k < N; ++k) offsets[k + 1] = offsets[k] + count[k];
+    for (std::size_t k = 0; k < N; ++k)
+        offsets[k + 1] = offsets[k] + count[k];
     SPH_CUDA(cudaMalloc(&dOff, N * 4));
     SPH_CUDA(cudaMalloc(&dOut, std::max<std::size_t>(offsets[N], 1) * 4));
     copy(dOff, offsets.data(), N * 4, cudaMemcpyHostToDevice);

@@ -57,8 +57,6 @@ template <int D> class CudaEngine final : public Engine<D> {
     cudaGraphExec_t graph_ = nullptr;
     int stepsPerGraph_ = 25;
     int threadsPerParticle_ = 1;
-    void* scanTemp_ = nullptr;
-    std::size_t scanTempBytes_ = 0;
     std::vector<void*> allocations_;
     Control* hostCtrl_ = nullptr; // pinned
     ParticleSet<D> host_;         // the set given to setState: masses, kinds, ids and the output buffers

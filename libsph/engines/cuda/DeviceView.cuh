@@ -1,7 +1,7 @@
 #pragma once
 // The device-side view of the CUDA engine's arrays, passed by value to every kernel (one struct instead of
-// long pointer lists). Arrays are in cell-sorted order; `slot` maps each entry back to the particle's index in
-// the host set given to setState, with bit 31 marking boundary particles.
+// long pointer lists). Arrays are in cell-sorted order; `slot` maps each entry back to the particle's index
+// in the host set given to setState, with bit 31 marking boundary particles.
 #include "neighbours/CellGrid.hpp"
 #include "physics/SphParams.hpp"
 #include <cstdint>
@@ -12,19 +12,20 @@ constexpr std::uint32_t kBoundaryBit = 0x80000000u;
 
 // Scalars the step loop reads and writes on the device, so no step needs the host.
 struct Control {
-    double t;            // s, current time
-    double tTarget;      // s, the advance() target
-    float dt;            // s, step being taken
-    int done;            // 1 once tTarget or maxSteps is reached: every later kernel returns at once
-    int needSort;        // 1 when some particle moved more than half the skin since the last sort
-    int ratesValid;      // leapfrog: the stored rates belong to the current state
-    int fault;           // 0, or a FaultCode
-    int faultSlot;       // the offending particle's slot
+    double t;       // s, current time
+    double tTarget; // s, the advance() target
+    float dt;       // s, step being taken
+    int done;       // 1 once tTarget or maxSteps is reached: every later kernel returns at once
+    int needSort;   // 1 when some particle moved more than half the skin since the last sort
+    int ratesValid; // leapfrog: the stored rates belong to the current state
+    int fault;      // 0, or a FaultCode
+    int faultSlot;  // the offending particle's slot
     float faultValue;
-    unsigned dtMinBits;  // min over particles of the stable step, as float bits (positive floats order as uints)
+    unsigned
+        dtMinBits; // min over particles of the stable step, as float bits (positive floats order as uints)
     unsigned maxMoveBits; // this step's largest particle displacement, as float bits
-    float sinceSort;     // m, sum of the per-step largest displacements since the last sort
-    long long step;      // steps since the start of the run
+    float sinceSort;      // m, sum of the per-step largest displacements since the last sort
+    long long step;       // steps since the start of the run
     int stepsThisCall;
     int maxSteps;
 };
@@ -34,28 +35,27 @@ enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, k
 struct StepSettings {
     int adjustTimeStep;
     float maxCo, fixedDt, maxDeltaT, minDeltaT;
-    float rhoMin, rhoMax;  // kg/m^3, the density band
-    float skinHalf;        // m, half the skin: re-sort before any particle can move farther since the last sort
-    int symplectic;        // kPredictPC/kCorrectPC: 1 = symplectic updates, 0 = predictor-corrector
+    float rhoMin, rhoMax; // kg/m^3, the density band
+    float skinHalf; // m, half the skin: re-sort before any particle can move farther since the last sort
+    int symplectic; // kPredictPC/kCorrectPC: 1 = symplectic updates, 0 = predictor-corrector
 };
 
 template <int D> struct DeviceView {
     int n;
-    float4* A;       // x, y, z, rho
-    float4* B;       // vx, vy, vz, P/rho^2
-    float* e;        // specific internal energy
+    float4* A; // x, y, z, rho
+    float4* B; // vx, vy, vz, P/rho^2
+    float* e;  // specific internal energy
     std::uint32_t* slot;
-    float4* Ra;      // rates: dv/dt (xyz), drho/dt
-    float4* Rb;      // rates: XSPH correction (xyz), de/dt
-    float4* RaOld;   // leapfrog: rates at the start of the step
+    float4* Ra;    // rates: dv/dt (xyz), drho/dt
+    float4* Rb;    // rates: XSPH correction (xyz), de/dt
+    float4* RaOld; // leapfrog: rates at the start of the step
     float4* RbOld;
-    float4* A0;      // predictor-corrector and symplectic: x, rho at the start of the step
-    float4* V0;      // predictor-corrector and symplectic: v, e at the start of the step
-    float4* ghost;   // mDBC: the ghost node of each boundary particle in setState order (index slot without
-                     // kBoundaryBit; CudaMdbc.cu); null for other boundary models
-    std::uint32_t* cellStart; // numCells + 1 entries
-    std::uint32_t* cellCount;
-    std::uint32_t* cellStartNew;
+    float4* A0;    // predictor-corrector and symplectic: x, rho at the start of the step
+    float4* V0;    // predictor-corrector and symplectic: v, e at the start of the step
+    float4* ghost; // mDBC: the ghost node of each boundary particle in setState order (index slot without
+                   // kBoundaryBit; CudaMdbc.cu); null for other boundary models
+    std::uint32_t* cellStart;   // numCells + 1 entries: each cell's first entry, then n (CellSortKernels.cuh)
+    std::uint32_t* scanTileSum; // the cell scan's per-tile totals
     CellGrid<D, float> grid;
     int cellsPerReach; // R: cells are (reach + skin) / R wide and the stencil is 2R + 1 cells per axis
     float massFluid, massBoundary;
