@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize seed scale2d scale3d tune profile forceab variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests sanitize seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -73,6 +73,14 @@ if has forceab; then
     echo "2D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done; done 2>&1 | tee "$OUTDIR/forceab.log"
+fi
+if has cells; then
+  log cells
+  # Cells per reach R = 2 against the default R = 3 at the target sizes (with density diffusion).
+  for r in 2 3; do
+    echo "2D R=$r: $(SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D R=$r: $(SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/cells.log"
 fi
 if has variants; then
   log variants

@@ -28,7 +28,8 @@ template <class T> SPH_HD T taitPressure(const TaitParams<T>& e, T rho) {
 // c^2 = dP/drho = c0^2 (rho/rho0)^(gamma - 1)
 template <class T> SPH_HD T taitSoundSpeed(const TaitParams<T>& e, T rho) {
     T r = rho / e.rho0;
-    if (e.gamma == T(7)) return e.c0 * r * r * r;
+    if (e.gamma == T(7))
+        return e.c0 * r * r * r;
     return e.c0 * pow(r, T(0.5) * (e.gamma - T(1)));
 }
 
@@ -37,7 +38,25 @@ template <class T> SPH_HD T taitDensity(const TaitParams<T>& e, T p) {
     return e.rho0 * pow(T(1) + p / e.B, T(1) / e.gamma);
 }
 
-// Hydrostatic pressure at depth (surface - y) below the free surface: P = rho0 g (H - y) (Monaghan 1994, sec. 3).
-template <class T> SPH_HD T hydrostaticPressure(T rho0, T gMagnitude, T depth) { return rho0 * gMagnitude * depth; }
+// (1 + u)^(1/gamma) - 1 = rho(P + u (B + P)) / rho(P) - 1: the relative density change of a pressure step,
+// u = dP / (B + P) (the inverse Tait equation above). For |u| < 1e-2, the binomial series to u^6 in Horner
+// form: the first term left out, C(1/gamma, 7) u^7, is below 2e-16 there (gamma >= 1); pow beyond, with u >=
+// -1 (where 1 + P/B reaches 0).
+template <class T> SPH_HD T taitDensityRatioMinusOne(const TaitParams<T>& e, T u) {
+    const T a = T(1) / e.gamma;
+    if (u > T(-1e-2) && u < T(1e-2)) {
+        T s = T(0); // (1 + u)^a - 1 = a u (1 + (a - 1)/2 u (1 + (a - 2)/3 u (1 + ...)))
+        for (int k = 6; k >= 1; --k)
+            s = (a - T(k - 1)) / T(k) * u * (T(1) + s);
+        return s;
+    }
+    return pow(u > T(-1) ? T(1) + u : T(0), a) - T(1);
+}
+
+// Hydrostatic pressure at depth (surface - y) below the free surface: P = rho0 g (H - y) (Monaghan 1994, sec.
+// 3).
+template <class T> SPH_HD T hydrostaticPressure(T rho0, T gMagnitude, T depth) {
+    return rho0 * gMagnitude * depth;
+}
 
 } // namespace sph

@@ -69,21 +69,26 @@ SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, 
     return {x, v, rho, pressureOverRho2(prm.eos, rho), m};
 }
 
-// The density-diffusion rate that j adds to i. With grad_i W_ij = F r_ij, (r_ji . grad_i W_ij) / |r_ij|^2 = -F
-// exactly, so the term needs no eta^2 and is finite at r -> 0.
-// Fourtakas et al. 2019 evaluate rho_ji^H = rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1], the Tait density
-// difference about rho0 (P_i = 0). Here it is evaluated about i's own pressure P_i = P(rho_i):
-//   rho_ji^H = rho(P_i + rho0 g . r_ji) - rho_i,   so   rho_ji^T - rho_ji^H = rho_j - rho(P_i + rho0 g . r_ji),
+// The density-diffusion rate that j adds to i. With grad_i W_ij = F r_ij, (r_ji . grad_i W_ij) / |r_ij|^2 =
+// -F exactly, so the term needs no eta^2 and is finite at r -> 0. Fourtakas et al. 2019 evaluate rho_ji^H =
+// rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1], the Tait density difference about rho0 (P_i = 0). Here it is
+// evaluated about i's own pressure P_i = P(rho_i):
+//   rho_ji^H = rho(P_i + rho0 g . r_ji) - rho_i,   so   rho_ji^T - rho_ji^H = rho_j - rho(P_i + rho0 g .
+//   r_ji),
 // which agrees with the paper to first order in the pressure difference and vanishes to round-off for any
 // hydrostatic profile P = P_ref + rho0 g . (x - x_ref) (the seeder's hydrostatic start), at all depths.
+// With P_i = P(rho_i) exactly, rho(P_i + dp) = rho_i (1 + u)^(1/gamma), u = dp / (B + P_i), and the
+// hydrostatic step dp = rho0 g . r_ji is tiny against B + P_i (|u| <= gamma |g| 2h / c0^2 ~ 1e-3), so
+// (1 + u)^(1/gamma) - 1 is summed as its binomial series (taitDensityRatioMinusOne): no pow in the pair loop,
+// and in float no cancellation between rho_j and a rho(...) of the same size.
 template <int D, class T, class Scheme = RuntimeScheme>
-SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>& a, const FluidState<D, T>& b,
-                              const Vec<D, T>& rij, T F) {
+SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>& a,
+                              const FluidState<D, T>& b, const Vec<D, T>& rij, T F) {
     T drho;
     if (Scheme::densityDiffusion(prm) == DensityDiffusionType::fourtakas2019) {
-        T pHj = taitPressure(prm.eos, a.rho) - prm.eos.rho0 * dot(prm.g, rij); // P_i + rho0 g . r_ji
-        pHj = pHj > -prm.eos.B ? pHj : -prm.eos.B;                             // keeps (1 + P/B) >= 0
-        drho = b.rho - taitDensity(prm.eos, pHj);
+        const T dp = -prm.eos.rho0 * dot(prm.g, rij);                // rho0 g . r_ji
+        const T u = dp / (prm.eos.B + taitPressure(prm.eos, a.rho)); // B + P_i > 0 for rho_i > 0
+        drho = (b.rho - a.rho) - a.rho * taitDensityRatioMinusOne(prm.eos, u);
     } else {
         drho = b.rho - a.rho;
     }
@@ -91,13 +96,15 @@ SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>
 }
 
 // fluidFluid is false when b is a dynamic boundary particle (DBC): then the XSPH and the density diffusion,
-// which are fluid-fluid terms, are left out; pressure, viscosity and continuity act as between fluid particles.
+// which are fluid-fluid terms, are left out; pressure, viscosity and continuity act as between fluid
+// particles.
 template <int D, class T, class Scheme = RuntimeScheme>
 SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, T>& a,
                                 const FluidState<D, T>& b, const Vec<D, T>& rij, T r2,
                                 ParticleRates<D, T>& out, bool fluidFluid = true) {
     KernelValue<T> kv = evalKernel<Scheme>(prm.kernel, r2);
-    if (kv.F == T(0) && kv.W == T(0)) return;
+    if (kv.F == T(0) && kv.W == T(0))
+        return;
     Vec<D, T> vij = a.v - b.v;
     T vr = dot(vij, rij);
     T invRhoij = T(2) / (a.rho + b.rho);
@@ -118,7 +125,8 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
     out.dvdt -= (mF * pterm) * rij;
     out.drhodt += mF * vr;
     out.dedt += T(0.5) * mF * pterm * vr;
-    if (fluidFluid) out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
+    if (fluidFluid)
+        out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
     if (laminar) {
         // r_ij . grad_i W_ij = F r^2; 4 / (rho_i + rho_j) = 2 invRhoij
         T visc = T(2) * mF * prm.nu0 * invRhoij * r2 / (r2 + prm.eta2);

@@ -85,3 +85,34 @@ TEST(EquationOfState, DamBreakObstacleStartsHydrostatic) {
     EXPECT_EQ(checked, 4096u);
     RecordProperty("maxRelativePressureError", std::to_string(maxRel));
 }
+
+// The density ratio of a pressure step that the Fourtakas diffusion uses per pair: the series branch agrees
+// with the closed form rho(P + u (B + P)) / rho(P) - 1 to double round-off for gamma = 7 and another gamma,
+// both branches join at |u| = 1e-2, u <= -1 gives -1 (zero density), and in float the series is as accurate
+// as float allows (where float pow of (1 + u) loses the small u's digits).
+TEST(EquationOfState, DensityRatioOfAPressureStep) {
+    for (double gamma : {7.0, 1.4}) {
+        TaitParams<double> e{1000.0, 1000.0 * 40 * 40 / gamma, gamma, 40.0};
+        double worst = 0;
+        for (double u = -9.99e-3; u < 1e-2; u += 1.37e-5) {
+            const double exact = std::pow(1.0 + u, 1.0 / gamma) - 1.0;
+            const double got = taitDensityRatioMinusOne(e, u);
+            worst = std::max(worst, std::abs(got - exact));
+            // against rho(P_i + dp) / rho_i - 1 of the inverse Tait equation at P_i = 0.3 B
+            const double pI = 0.3 * e.B;
+            const double viaTait = taitDensity(e, pI + u * (e.B + pI)) / taitDensity(e, pI) - 1.0;
+            ASSERT_NEAR(got, viaTait, 1e-14) << "gamma " << gamma << " u " << u;
+        }
+        EXPECT_LT(worst, 5e-16) << "gamma " << gamma;
+        for (double u : {-0.5, -0.0100001, 0.0100001, 0.3})
+            EXPECT_NEAR(taitDensityRatioMinusOne(e, u), std::pow(1.0 + u, 1.0 / gamma) - 1.0, 1e-15) << u;
+        EXPECT_NEAR(taitDensityRatioMinusOne(e, 0.00999999), taitDensityRatioMinusOne(e, 0.0100001),
+                    1.2e-7 / gamma); // the slope (1/gamma) across du = 1.1e-7, no jump
+        EXPECT_EQ(taitDensityRatioMinusOne(e, -1.5), -1.0);
+    }
+    TaitParams<float> ef{1000.f, 1000.f * 40 * 40 / 7, 7.f, 40.f};
+    for (float u : {1e-7f, -3e-6f, 4e-4f, -8e-4f}) {
+        const double exact = std::pow(1.0 + double(u), 1.0 / 7.0) - 1.0;
+        EXPECT_NEAR(taitDensityRatioMinusOne(ef, u), exact, 1e-7 * std::abs(exact)) << u;
+    }
+}
