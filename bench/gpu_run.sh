@@ -76,10 +76,11 @@ if has forceab; then
 fi
 if has cells; then
   log cells
-  # Cells per reach R = 2 against the default R = 3 at the target sizes (with density diffusion).
-  for r in 2 3; do
-    echo "2D R=$r: $(SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-    echo "3D R=$r: $(SPHFOAM_CELLS_PER_REACH=$r $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  # Cells per reach R = 2 and 3 over the full stencil, against the default (R = 3, rows clipped to the
+  # reach), at the target sizes with density diffusion (bench/NOTES.md v8).
+  for cfg in "2 1" "3 1" "3 0"; do set -- $cfg
+    echo "2D R=$1 full=$2: $(SPHFOAM_CELLS_PER_REACH=$1 SPHFOAM_FULL_STENCIL=$2 $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D R=$1 full=$2: $(SPHFOAM_CELLS_PER_REACH=$1 SPHFOAM_FULL_STENCIL=$2 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/cells.log"
 fi
 if has variants; then

@@ -172,7 +172,7 @@ __global__ void kNeighbourCounts(DeviceView<D> v, float radius2, std::uint32_t* 
         return;
     Vec<D, float> xi = xyz<D>(v.A[i]);
     std::uint32_t c = 0, base = offsets ? offsets[i] : 0;
-    forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, xi, [&](std::uint32_t j) {
+    forEachCandidate<D>(v, xi, [&](std::uint32_t j) {
         if (j == std::uint32_t(i) || norm2(xi - xyz<D>(v.A[j])) >= radius2)
             return;
         if (out)

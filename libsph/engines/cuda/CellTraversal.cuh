@@ -23,17 +23,32 @@ __device__ __forceinline__ bool halted(const Control* c) {
     return c->done | c->fault | c->needSort;
 }
 
-// Visits the rows of the (2R+1)^D cells around x, R = cells per interaction reach (1 or 2). Cells are
-// numbered x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays.
-// Smaller cells (R = 2) test fewer candidates: in 3D 5^3 cells of reach/2 hold ~58 % of the particles of 3^3
-// cells of reach.
+// Distance from a coordinate to the extent of cell row c along one axis; the edge rows reach to infinity,
+// since coordinates outside the grid are clamped into them.
+template <int D>
+__device__ __forceinline__ float rowGap(const CellGrid<D, float>& g, float cell, int k, int c, float x) {
+    const float lo = c == 0 ? -1e30f : g.origin[k] + float(c) * cell;
+    const float hi = c == g.dims[k] - 1 ? 1e30f : g.origin[k] + float(c + 1) * cell;
+    return fmaxf(0.f, fmaxf(lo - x, x - hi));
+}
+
+// Visits the cell rows around x that can hold a neighbour, R = cells per interaction reach (1 to 3). Cells
+// are numbered x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays.
+// Pairs within the reach now had sort-time positions within rho = R x cell (reach plus the skin, the cell
+// rule of CudaEngine.cu) of x. So of the (2R+1)^D cells only the rows that come within rho of x are visited
+// (in 3D the (y, z) corners of the stencil drop out), each clipped along x to the cells within the chord
+// sqrt(rho^2 - gap^2): at R = 3 in 3D that leaves ~55 % of the stencil's candidates (bench/NOTES.md v8). A
+// particle left out lies beyond rho, so its pair term is exactly zero: sums are bit-identical to the full
+// stencil's. DeviceView::clipRows = 0 (SPHFOAM_FULL_STENCIL=1) visits the whole stencil, for the A/B test.
 template <int D, class F>
-__device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, int R,
-                                               const std::uint32_t* cellStart, const Vec<D, float>& x,
-                                               F&& f) {
+__device__ __forceinline__ void forEachCellRow(const DeviceView<D>& v, const Vec<D, float>& x, F&& f) {
+    const CellGrid<D, float>& g = v.grid;
+    const int R = v.cellsPerReach;
+    const std::uint32_t* cellStart = v.cellStart;
     int c[D];
     for (int k = 0; k < D; ++k)
         c[k] = g.coord(x[k], k);
+    const float cell = 1.f / g.invCell, rho2 = float(R * R) * cell * cell;
     const int x0 = max(c[0] - R, 0), x1 = min(c[0] + R, g.dims[0] - 1);
     const int y0 = max(c[1] - R, 0), y1 = min(c[1] + R, g.dims[1] - 1);
     int z0 = 0, z1 = 0;
@@ -41,18 +56,29 @@ __device__ __forceinline__ void forEachCellRow(const CellGrid<D, float>& g, int 
         z0 = max(c[2] - R, 0);
         z1 = min(c[2] + R, g.dims[2] - 1);
     }
-    for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y) {
-            int row = (z * g.dims[1] + y) * g.dims[0];
-            f(cellStart[row + x0], cellStart[row + x1 + 1]);
+    for (int z = z0; z <= z1; ++z) {
+        float dz2 = 0.f;
+        if constexpr (D == 3) {
+            const float dz = rowGap<D>(g, cell, 2, z, x[2]);
+            dz2 = dz * dz;
         }
+        for (int y = y0; y <= y1; ++y) {
+            const float dy = rowGap<D>(g, cell, 1, y, x[1]);
+            const float h2 = rho2 - dz2 - dy * dy;
+            if (v.clipRows && h2 < 0.f)
+                continue;
+            const float w = sqrtf(fmaxf(h2, 0.f));
+            const int xa = v.clipRows ? max(g.coord(x[0] - w, 0), x0) : x0;
+            const int xb = v.clipRows ? min(g.coord(x[0] + w, 0), x1) : x1;
+            const int row = (z * g.dims[1] + y) * g.dims[0];
+            f(cellStart[row + xa], cellStart[row + xb + 1]);
+        }
+    }
 }
 
 template <int D, class F>
-__device__ __forceinline__ void forEachCandidate(const CellGrid<D, float>& g, int R,
-                                                 const std::uint32_t* cellStart, const Vec<D, float>& x,
-                                                 F&& f) {
-    forEachCellRow<D>(g, R, cellStart, x, [&](std::uint32_t b, std::uint32_t e) {
+__device__ __forceinline__ void forEachCandidate(const DeviceView<D>& v, const Vec<D, float>& x, F&& f) {
+    forEachCellRow<D>(v, x, [&](std::uint32_t b, std::uint32_t e) {
         for (std::uint32_t j = b; j < e; ++j)
             f(j);
     });

@@ -50,6 +50,9 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     v_.cellsPerReach = 3;
     if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH"))
         v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
+    // SPHFOAM_FULL_STENCIL=1: every cell of the stencil, for the A/B test of the row clipping (same sums).
+    const char* full = std::getenv("SPHFOAM_FULL_STENCIL");
+    v_.clipRows = full && std::atoi(full) == 1 ? 0 : 1;
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
                                      (reach + skin) / v_.cellsPerReach * (1 + 1e-5)); // float-rounding margin
     numCells_ = int(v_.grid.numCells());

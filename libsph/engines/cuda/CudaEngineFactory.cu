@@ -6,7 +6,9 @@
 namespace sph {
 
 namespace {
-__global__ void kProbe(int* out) { *out = 42; }
+__global__ void kProbe(int* out) {
+    *out = 42;
+}
 } // namespace
 
 bool cudaDeviceUsable(std::string& why) {
@@ -31,7 +33,8 @@ bool cudaDeviceUsable(std::string& why) {
     kProbe<<<1, 1>>>(d);
     e = cudaDeviceSynchronize();
     int v = 0;
-    if (e == cudaSuccess) e = cudaMemcpy(&v, d, sizeof(int), cudaMemcpyDeviceToHost);
+    if (e == cudaSuccess)
+        e = cudaMemcpy(&v, d, sizeof(int), cudaMemcpyDeviceToHost);
     cudaFree(d);
     if (e != cudaSuccess || v != 42) {
         why = std::string("the CUDA device cannot run this build: ") + cudaGetErrorString(e);
@@ -44,9 +47,10 @@ bool cudaDeviceUsable(std::string& why) {
 std::string cudaDeviceDescription() {
     int dev = 0;
     cudaDeviceProp p{};
-    if (cudaGetDevice(&dev) != cudaSuccess || cudaGetDeviceProperties(&p, dev) != cudaSuccess) return "no device";
-    return fmt::format(fmt::runtime("{}, sm_{}{}, {} SMs, {:.1f} GiB"), p.name, p.major, p.minor, p.multiProcessorCount,
-                       double(p.totalGlobalMem) / 1073741824.0);
+    if (cudaGetDevice(&dev) != cudaSuccess || cudaGetDeviceProperties(&p, dev) != cudaSuccess)
+        return "no device";
+    return fmt::format(fmt::runtime("{}, sm_{}{}, {} SMs, {:.1f} GiB"), p.name, p.major, p.minor,
+                       p.multiProcessorCount, double(p.totalGlobalMem) / 1073741824.0);
 }
 
 template <int D> std::unique_ptr<Engine<D>> makeCudaEngine(const EngineSettings<D>& s) {
@@ -54,8 +58,8 @@ template <int D> std::unique_ptr<Engine<D>> makeCudaEngine(const EngineSettings<
 }
 
 template <int D>
-std::vector<std::vector<std::uint32_t>> cudaNeighbourSets(const EngineSettings<D>& s, const ParticleSet<D>& ps,
-                                                          double radius) {
+std::vector<std::vector<std::uint32_t>> cudaNeighbourSets(const EngineSettings<D>& s,
+                                                          const ParticleSet<D>& ps, double radius) {
     cuda::CudaEngine<D> engine(s);
     engine.setState(ps, TimeState{});
     return engine.neighbourSets(radius);
@@ -63,9 +67,9 @@ std::vector<std::vector<std::uint32_t>> cudaNeighbourSets(const EngineSettings<D
 
 template std::unique_ptr<Engine<2>> makeCudaEngine<2>(const EngineSettings<2>&);
 template std::unique_ptr<Engine<3>> makeCudaEngine<3>(const EngineSettings<3>&);
-template std::vector<std::vector<std::uint32_t>> cudaNeighbourSets<2>(const EngineSettings<2>&, const ParticleSet<2>&,
-                                                                      double);
-template std::vector<std::vector<std::uint32_t>> cudaNeighbourSets<3>(const EngineSettings<3>&, const ParticleSet<3>&,
-                                                                      double);
+template std::vector<std::vector<std::uint32_t>> cudaNeighbourSets<2>(const EngineSettings<2>&,
+                                                                      const ParticleSet<2>&, double);
+template std::vector<std::vector<std::uint32_t>> cudaNeighbourSets<3>(const EngineSettings<3>&,
+                                                                      const ParticleSet<3>&, double);
 
 } // namespace sph

@@ -29,7 +29,7 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
     const Vec<D, float> xg = xyz<D>(g4);
     const float4 a = v.A[i];
     GhostMoments<D, float> acc{};
-    forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, xg, [&](std::uint32_t j) {
+    forEachCandidate<D>(v, xg, [&](std::uint32_t j) {
         if (__ldg(&v.slot[j]) & kBoundaryBit)
             return;
         const float4 aj = __ldg(&v.A[j]);

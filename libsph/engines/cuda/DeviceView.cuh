@@ -58,6 +58,7 @@ template <int D> struct DeviceView {
     std::uint32_t* scanTileSum; // the cell scan's per-tile totals
     CellGrid<D, float> grid;
     int cellsPerReach; // R: cells are (reach + skin) / R wide and the stencil is 2R + 1 cells per axis
+    int clipRows;      // 1: visit only the stencil rows within reach, clipped (CellTraversal.cuh)
     float massFluid, massBoundary;
     SphParams<D, float> prm;
     StepSettings step;

@@ -35,15 +35,16 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
 }
 
 // One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
-// below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue traffic.
-// MinBlocks > 1 caps the registers so that MinBlocks blocks of 128 threads fit on an SM (occupancy against
-// spills; measured in bench/NOTES.md, v6).
-// Scheme (ForceVariants.cuh) fixes the options of a common scheme at compile time.
+// below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue
+// traffic. MinBlocks > 1 caps the registers so that MinBlocks blocks of 128 threads fit on an SM (occupancy
+// against spills; measured in bench/NOTES.md, v6). Scheme (ForceVariants.cuh) fixes the options of a common
+// scheme at compile time.
 template <int D, int MinBlocks = 1, class Scheme = AnyScheme>
-__global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt,
-                                                               int onlyIfRatesInvalid) {
+__global__ void __launch_bounds__(128, MinBlocks)
+    kForceThread(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
     const Control* ctrl = v.ctrl;
-    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
+    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid))
+        return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     float dtLocal = FLT_MAX;
     const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
@@ -54,10 +55,11 @@ __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, 
         FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
-        forEachCandidate<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t j) {
+        forEachCandidate<D>(v, si.x, [&](std::uint32_t j) {
             const float4 aj = __ldg(&v.A[j]);
             Vec<D, float> xj = xyz<D>(aj);
-            if (norm2(si.x - xj) >= reach2) return;
+            if (norm2(si.x - xj) >= reach2)
+                return;
             const float4 bj = __ldg(&v.B[j]);
             const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
             FluidState<D, float> sj{xj, xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
@@ -66,14 +68,19 @@ __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, 
             else
                 accumulateNeighbour<D, float, Scheme>(prm, si, sj, boundary, r);
         });
-        if (!iBoundary) finishRates(prm, r);
+        if (!iBoundary)
+            finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
-        if (!iBoundary) dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+        if (!iBoundary)
+            dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
     }
-    if (!reduceDt) return;
-    for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
-    if ((threadIdx.x & 31) == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
+    if (!reduceDt)
+        return;
+    for (int off = 16; off > 0; off >>= 1)
+        dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
+    if ((threadIdx.x & 31) == 0)
+        atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
 // Rates of every fluid particle, computed by a group of TPP lanes (4..32, within one warp) per particle.
@@ -84,11 +91,12 @@ __global__ void __launch_bounds__(128, MinBlocks) kForceThread(DeviceView<D> v, 
 constexpr int kForceBlock = 128;
 
 template <int D, int TPP>
-__global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt,
-                                                      int onlyIfRatesInvalid) {
+__global__ void __launch_bounds__(kForceBlock)
+    kForce(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
     static_assert(TPP >= 2 && TPP <= 32 && (TPP & (TPP - 1)) == 0, "TPP: a power of two in [2, 32]");
     const Control* ctrl = v.ctrl;
-    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid)) return;
+    if (halted(ctrl) || (onlyIfRatesInvalid && ctrl->ratesValid))
+        return;
     __shared__ std::uint32_t queue[kForceBlock * 2];
     const int t = blockIdx.x * blockDim.x + threadIdx.x;
     const int i = t / TPP, lane = threadIdx.x % TPP;
@@ -108,20 +116,23 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
         auto pair = [&](std::uint32_t j) {
             const float4 aj = v.A[j], bj = v.B[j];
             const bool boundary = v.slot[j] & kBoundaryBit;
-            FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid};
+            FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w,
+                                    boundary ? v.massBoundary : v.massFluid};
             if (iBoundary)
                 accumulateBoundaryDensity(prm, si, sj, boundary, r);
             else
                 accumulateNeighbour(prm, si, sj, boundary, r);
         };
         int count = 0; // queued hits, uniform within the group
-        forEachCellRow<D>(v.grid, v.cellsPerReach, v.cellStart, si.x, [&](std::uint32_t b, std::uint32_t e) {
+        forEachCellRow<D>(v, si.x, [&](std::uint32_t b, std::uint32_t e) {
             for (std::uint32_t base = b; base < e; base += TPP) {
                 const std::uint32_t j = base + lane;
                 bool hit = false;
-                if (j < e) hit = norm2(si.x - xyz<D>(__ldg(&v.A[j]))) < reach2;
+                if (j < e)
+                    hit = norm2(si.x - xyz<D>(__ldg(&v.A[j]))) < reach2;
                 const unsigned m = __ballot_sync(groupMask, hit) >> groupBase;
-                if (hit) q[count + __popc(m & ((1u << lane) - 1u))] = j;
+                if (hit)
+                    q[count + __popc(m & ((1u << lane) - 1u))] = j;
                 count += __popc(m);
                 __syncwarp(groupMask);
                 if (count >= TPP) { // a full round of pairs, one per lane
@@ -129,12 +140,14 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
                     count -= TPP;
                     std::uint32_t rest = lane < count ? q[TPP + lane] : 0u;
                     __syncwarp(groupMask);
-                    if (lane < count) q[lane] = rest;
+                    if (lane < count)
+                        q[lane] = rest;
                     __syncwarp(groupMask);
                 }
             }
         });
-        if (lane < count) pair(q[lane]);
+        if (lane < count)
+            pair(q[lane]);
         for (int off = TPP / 2; off > 0; off >>= 1) {
             for (int k = 0; k < D; ++k) {
                 r.dvdt[k] += __shfl_xor_sync(groupMask, r.dvdt[k], off, TPP);
@@ -147,21 +160,27 @@ __global__ void __launch_bounds__(kForceBlock) kForce(DeviceView<D> v, float4* R
     }
     float dtLocal = FLT_MAX;
     if (active && lane == 0) {
-        if (!iBoundary) finishRates(prm, r);
+        if (!iBoundary)
+            finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
-        if (!iBoundary) dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+        if (!iBoundary)
+            dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
     }
-    if (!reduceDt) return;
+    if (!reduceDt)
+        return;
     __syncwarp();
-    for (int off = 16; off > 0; off >>= 1) dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
-    if (warpLane == 0) atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
+    for (int off = 16; off > 0; off >>= 1)
+        dtLocal = fminf(dtLocal, __shfl_xor_sync(0xffffffffu, dtLocal, off));
+    if (warpLane == 0)
+        atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
 // One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
 // and stops the advance when the target or the step limit is reached.
 __global__ void kComputeDt(Control* c, StepSettings s) {
-    if (halted(c)) return;
+    if (halted(c))
+        return;
     const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
     if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps) {
         c->done = 1;
@@ -194,15 +213,20 @@ template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const
 }
 
 // Stores the state, the pressure that goes with it, and flags a fault or a needed re-sort.
-template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
-                                                            bool finalOfStep) {
+template <int D>
+__device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
+                                           bool finalOfStep) {
     v.A[i] = pack<D>(s.x, s.rho);
     v.B[i] = pack<D>(s.v, pressureOverRho2(v.prm.eos, s.rho));
     v.e[i] = s.e;
-    if (!finalOfStep) return;
+    if (!finalOfStep)
+        return;
     bool finite = isfinite(s.rho) && isfinite(s.e);
-    for (int k = 0; k < D; ++k) finite = finite && isfinite(s.x[k]) && isfinite(s.v[k]);
-    int code = !finite ? kFaultNonFinite : (s.rho < v.step.rhoMin || s.rho > v.step.rhoMax) ? kFaultDensity : 0;
+    for (int k = 0; k < D; ++k)
+        finite = finite && isfinite(s.x[k]) && isfinite(s.v[k]);
+    int code = !finite                                            ? kFaultNonFinite
+               : (s.rho < v.step.rhoMin || s.rho > v.step.rhoMax) ? kFaultDensity
+                                                                  : 0;
     if (code && atomicCAS(&v.ctrl->fault, 0, code) == 0) {
         v.ctrl->faultSlot = int(v.slot[i] & ~kBoundaryBit);
         v.ctrl->faultValue = s.rho;
@@ -214,7 +238,8 @@ template <int D> __device__ __forceinline__ void storeState(const DeviceView<D>&
 __device__ __forceinline__ void reportMove(Control* c, float distance) {
     const unsigned mask = __activemask();
     const unsigned m = __reduce_max_sync(mask, __float_as_uint(distance)); // distances >= 0 order as uints
-    if ((threadIdx.x & 31) == unsigned(__ffs(mask) - 1)) atomicMax(&c->maxMoveBits, m);
+    if ((threadIdx.x & 31) == unsigned(__ffs(mask) - 1))
+        atomicMax(&c->maxMoveBits, m);
 }
 
 // One thread, at the end of every step. Verlet-skin rule: the cell list of the last sort finds every pair
@@ -222,21 +247,26 @@ __device__ __forceinline__ void reportMove(Control* c, float distance) {
 // the per-step maximum displacements bounds that distance; since the next force is evaluated after the next
 // step's motion, a re-sort is asked for once the sum plus two steps of the current maximum would exceed it.
 __global__ void kSkinCheck(Control* c, float skinHalf) {
-    if (c->done | c->fault | c->needSort) return;
+    if (c->done | c->fault | c->needSort)
+        return;
     const float m = __uint_as_float(c->maxMoveBits);
     c->maxMoveBits = 0u;
     c->sinceSort += m;
-    if (c->sinceSort + 2.f * m > skinHalf) c->needSort = 1;
+    if (c->sinceSort + 2.f * m > skinHalf)
+        c->needSort = 1;
 }
 
-// Fluid particles, and DBC boundary particles (`boundary`): those go through the same update (their rates hold
-// only d rho/dt) and keep only the density (boundaryDensityOnly); they report no move and no fault.
-#define SPH_FLUID_THREAD                                                                                       \
-    if (halted(v.ctrl)) return;                                                                                \
-    const int i = blockIdx.x * blockDim.x + threadIdx.x;                                                       \
-    if (i >= v.n) return;                                                                                      \
-    const bool boundary = v.slot[i] & kBoundaryBit;                                                            \
-    if (boundary && v.prm.boundary != BoundaryType::dynamic) return;                                           \
+// Fluid particles, and DBC boundary particles (`boundary`): those go through the same update (their rates
+// hold only d rho/dt) and keep only the density (boundaryDensityOnly); they report no move and no fault.
+#define SPH_FLUID_THREAD                                                                                     \
+    if (halted(v.ctrl))                                                                                      \
+        return;                                                                                              \
+    const int i = blockIdx.x * blockDim.x + threadIdx.x;                                                     \
+    if (i >= v.n)                                                                                            \
+        return;                                                                                              \
+    const bool boundary = v.slot[i] & kBoundaryBit;                                                          \
+    if (boundary && v.prm.boundary != BoundaryType::dynamic)                                                 \
+        return;                                                                                              \
     const float dt = v.ctrl->dt;
 
 // Predictor-corrector, or the symplectic scheme when v.step.symplectic (same buffers, same data flow).
@@ -284,7 +314,8 @@ template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
     float4 ra = v.Ra[i], rb = v.Rb[i];
     const Kinematics<D, float> sPred = loadState(v, i);
-    Kinematics<D, float> s = leapfrogCorrect(sPred, loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
+    Kinematics<D, float> s =
+        leapfrogCorrect(sPred, loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
     v.RaOld[i] = ra; // the rates at n+1 start the next step
     v.RbOld[i] = rb;
     storeState(v, i, boundary ? boundaryDensityOnly(sPred, s, v.prm.eos.rho0) : s, !boundary);
