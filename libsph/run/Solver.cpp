@@ -120,6 +120,7 @@ template <int D> class TimeLoop {
                 handleFault(ps, ts, r); // throws
             }
             // Fluid outside the domain is removed before the write; the engine counts it without a download.
+            // (Its log lines may come before those of the previous write, which is still being written.)
             if (engine->fluidOutsideDomain() > 0)
                 removeBetweenWrites(*engine, ps, ts);
             const bool tooMany = tooManyRemoved();
@@ -218,7 +219,13 @@ template <int D> class TimeLoop {
     // good state, also kept in lastGood_); the faulty state and a diagnostic go to
     // postProcessing/fault/<time>/.
     [[noreturn]] void handleFault(const ParticleSet<D>& bad, const TimeState& ts, const AdvanceResult& r) {
-        finishPendingWrite(); // the last good state must be complete on disk
+        // The last good state must be complete on disk. Should that write itself have failed, the fault is
+        // still reported (lastGood_ is then the state of the write before, the latest time on disk).
+        try {
+            finishPendingWrite();
+        } catch (const std::exception& e) {
+            fmt::print(log_, "--> the write before the fault failed: {}\n", e.what());
+        }
         reportFault<D>({opt_.caseDir, &settings_, &meta_, &lastGood_, lastGoodTs_, &bad, ts, r}, log_);
     }
 

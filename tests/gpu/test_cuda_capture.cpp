@@ -65,11 +65,15 @@ TEST(CudaCapture, TheCaptureChangesNoLaterStep) {
     auto plain = startEngine(c);
     advanceBy(*plain, 100);
     auto captured = startEngine(c);
-    for (int k = 0; k < 4; ++k) { // four captures in flight one after another, buffers reused
+    for (int k = 0; k < 4; ++k) { // four captures one after another, the buffers reused each time
         advanceBy(*captured, 25);
+        ParticleSet<2> now, got;
+        TimeState ts;
+        captured->getState(now, ts);
         auto cap = captured->captureState();
-        ParticleSet<2> ps;
-        cap->collect(ps);
+        cap->collect(got);
+        SCOPED_TRACE("capture " + std::to_string(k));
+        expectSameState(got, now);
     }
     ParticleSet<2> a, b;
     TimeState ta, tb;
@@ -84,15 +88,17 @@ TEST(CudaCapture, OutlivesItsEngine) {
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
     auto e = startEngine(c);
     advanceBy(*e, 30);
-    ParticleSet<2> now;
+    ParticleSet<2> at30, at50;
     TimeState ts;
-    e->getState(now, ts);
+    e->getState(at30, ts);
     auto first = e->captureState();
+    advanceBy(*e, 20);
+    e->getState(at50, ts);
     auto second = e->captureState(); // the first still holds its buffers: the second gets its own
     e.reset();
     ParticleSet<2> a, b;
-    first->collect(a);
     second->collect(b);
-    expectSameState(a, now);
-    expectSameState(b, now);
+    first->collect(a);
+    expectSameState(a, at30);
+    expectSameState(b, at50);
 }

@@ -6,24 +6,42 @@
 #include "../common/GpuTestSupport.hpp"
 #include <cstdlib>
 #include <gtest/gtest.h>
+#include <optional>
+#include <string>
 
 using namespace sph;
 
 namespace {
 
 // Sets an environment variable for the lifetime of the object (the engine reads it at construction).
+// Sets an environment variable for the lifetime of the object and then restores it (the engine reads it at
+// construction).
 class ScopedEnv {
   public:
-    ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
-    ~ScopedEnv() { ::unsetenv(name_); }
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name))
+            old_ = old;
+        ::setenv(name, value, 1);
+    }
+    ~ScopedEnv() {
+        if (old_)
+            ::setenv(name_, old_->c_str(), 1);
+        else
+            ::unsetenv(name_);
+    }
 
   private:
     const char* name_;
+    std::optional<std::string> old_;
 };
 
-template <int D> test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R) {
+// tpp "0": the engine's own choice of lanes per particle (the small cases here get groups of lanes);
+// "1": the one-thread force kernel of large cases.
+template <int D>
+test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R, const char* tpp) {
     ScopedEnv r("SPHFOAM_CELLS_PER_REACH", R);
     ScopedEnv f("SPHFOAM_FULL_STENCIL", full ? "1" : "0");
+    ScopedEnv t("SPHFOAM_TPP", tpp);
     return test::runSteps<D>(EngineChoice::cuda, c, steps);
 }
 
@@ -43,17 +61,27 @@ template <int D> void expectIdentical(const test::EngineRun<D>& a, const test::E
 TEST(CudaStencil, ClippedRowsEqualTheFullStencil2D) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
-    for (const char* R : {"1", "2", "3"}) {
-        SCOPED_TRACE(std::string("cells per reach ") + R);
-        expectIdentical(run<2>(c, 300, false, R), run<2>(c, 300, true, R));
-    }
+    for (const char* R : {"1", "2", "3"})
+        for (const char* tpp : {"0", "1"}) {
+            SCOPED_TRACE(std::string("cells per reach ") + R + ", lanes per particle " + tpp);
+            expectIdentical(run<2>(c, 300, false, R, tpp), run<2>(c, 300, true, R, tpp));
+        }
 }
 
 TEST(CudaStencil, ClippedRowsEqualTheFullStencil3D) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
-    for (const char* R : {"2", "3"}) {
-        SCOPED_TRACE(std::string("cells per reach ") + R);
-        expectIdentical(run<3>(c, 150, false, R), run<3>(c, 150, true, R));
-    }
+    for (const char* R : {"2", "3"})
+        for (const char* tpp : {"0", "1"}) {
+            SCOPED_TRACE(std::string("cells per reach ") + R + ", lanes per particle " + tpp);
+            expectIdentical(run<3>(c, 150, false, R, tpp), run<3>(c, 150, true, R, tpp));
+        }
+}
+
+// mDBC: the ghost nodes' fluid neighbours are found by the same traversal (CudaMdbc.cu).
+TEST(CudaStencil, ClippedRowsEqualTheFullStencilMdbc) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DMdbc");
+    ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
+    expectIdentical(run<3>(c, 60, false, "3", "1"), run<3>(c, 60, true, "3", "1"));
 }

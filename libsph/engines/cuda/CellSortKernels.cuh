@@ -75,7 +75,7 @@ __global__ void __launch_bounds__(kScanThreads)
         tileSum[blockIdx.x] = total;
 }
 
-// Exclusive scan of the tile totals by one block, kScanTile at a time with a running carry.
+// Exclusive scan of the tile totals by one block, kScanThreads totals a pass with a running carry.
 __global__ void __launch_bounds__(kScanThreads)
     kScanTileSums(const Control* ctrl, std::uint32_t* tileSum, int tiles) {
     if (sortSkipped(ctrl))

@@ -23,13 +23,22 @@ __device__ __forceinline__ bool halted(const Control* c) {
     return c->done | c->fault | c->needSort;
 }
 
-// Distance from a coordinate to the extent of cell row c along one axis; the edge rows reach to infinity,
-// since coordinates outside the grid are clamped into them.
+// Float rounding of the cell bounds and of x +- w, ~16 ulp of the coordinates involved: taken off every gap
+// and added to every chord, so the clipping never drops a cell the exact arithmetic would keep (also with no
+// skin).
 template <int D>
-__device__ __forceinline__ float rowGap(const CellGrid<D, float>& g, float cell, int k, int c, float x) {
+__device__ __forceinline__ float clipPad(const CellGrid<D, float>& g, int k, float x, float rho) {
+    return 1e-6f * (fabsf(x) + fabsf(g.origin[k]) + rho);
+}
+
+// Distance from a coordinate to the extent of cell row c along one axis, less the rounding pad; the edge rows
+// reach to infinity, since coordinates outside the grid are clamped into them.
+template <int D>
+__device__ __forceinline__ float rowGap(const CellGrid<D, float>& g, float cell, int k, int c, float x,
+                                        float rho) {
     const float lo = c == 0 ? -1e30f : g.origin[k] + float(c) * cell;
     const float hi = c == g.dims[k] - 1 ? 1e30f : g.origin[k] + float(c + 1) * cell;
-    return fmaxf(0.f, fmaxf(lo - x, x - hi));
+    return fmaxf(0.f, fmaxf(lo - x, x - hi) - clipPad<D>(g, k, x, rho));
 }
 
 // Visits the cell rows around x that can hold a neighbour, R = cells per interaction reach (1 to 3). Cells
@@ -48,7 +57,7 @@ __device__ __forceinline__ void forEachCellRow(const DeviceView<D>& v, const Vec
     int c[D];
     for (int k = 0; k < D; ++k)
         c[k] = g.coord(x[k], k);
-    const float cell = 1.f / g.invCell, rho2 = float(R * R) * cell * cell;
+    const float cell = 1.f / g.invCell, rho = float(R) * cell, rho2 = rho * rho;
     const int x0 = max(c[0] - R, 0), x1 = min(c[0] + R, g.dims[0] - 1);
     const int y0 = max(c[1] - R, 0), y1 = min(c[1] + R, g.dims[1] - 1);
     int z0 = 0, z1 = 0;
@@ -59,15 +68,15 @@ __device__ __forceinline__ void forEachCellRow(const DeviceView<D>& v, const Vec
     for (int z = z0; z <= z1; ++z) {
         float dz2 = 0.f;
         if constexpr (D == 3) {
-            const float dz = rowGap<D>(g, cell, 2, z, x[2]);
+            const float dz = rowGap<D>(g, cell, 2, z, x[2], rho);
             dz2 = dz * dz;
         }
         for (int y = y0; y <= y1; ++y) {
-            const float dy = rowGap<D>(g, cell, 1, y, x[1]);
+            const float dy = rowGap<D>(g, cell, 1, y, x[1], rho);
             const float h2 = rho2 - dz2 - dy * dy;
             if (v.clipRows && h2 < 0.f)
                 continue;
-            const float w = sqrtf(fmaxf(h2, 0.f));
+            const float w = sqrtf(fmaxf(h2, 0.f)) + clipPad<D>(g, 0, x[0], rho);
             const int xa = v.clipRows ? max(g.coord(x[0] - w, 0), x0) : x0;
             const int xb = v.clipRows ? min(g.coord(x[0] + w, 0), x1) : x1;
             const int row = (z * g.dims[1] + y) * g.dims[0];

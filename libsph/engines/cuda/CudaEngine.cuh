@@ -62,6 +62,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     ParticleSet<D> host_;         // the set given to setState: masses, kinds, ids and the output buffers
     std::shared_ptr<const ParticleSet<D>> captureTemplate_; // the same, shared with captures in flight
     std::shared_ptr<CaptureBuffers> capture_;               // reused while no capture holds it
+    int captureFailedFor_ = -1; // the particle count for which the capture buffers did not fit
     float4 *pinA_ = nullptr, *pinB_ = nullptr;
     float* pinE_ = nullptr;
     std::uint32_t* pinSlot_ = nullptr;

@@ -24,19 +24,25 @@ struct CaptureBuffers {
     long long hostStep_ = -1; // for SPH_CUDA's messages
 
     explicit CaptureBuffers(std::size_t count, long long step) : n(count), hostStep_(step) {
-        SPH_CUDA(cudaStreamCreateWithFlags(&copyStream, cudaStreamNonBlocking));
-        SPH_CUDA(cudaEventCreateWithFlags(&taken, cudaEventDisableTiming));
-        SPH_CUDA(cudaEventCreateWithFlags(&copied, cudaEventDisableTiming));
-        SPH_CUDA(cudaMalloc(&dA, n * 16));
-        SPH_CUDA(cudaMalloc(&dB, n * 16));
-        SPH_CUDA(cudaMalloc(&dE, n * 4));
-        SPH_CUDA(cudaMalloc(&dSlot, n * 4));
-        SPH_CUDA(cudaMallocHost(&hA, n * 16));
-        SPH_CUDA(cudaMallocHost(&hB, n * 16));
-        SPH_CUDA(cudaMallocHost(&hE, n * 4));
-        SPH_CUDA(cudaMallocHost(&hSlot, n * 4));
+        try {
+            SPH_CUDA(cudaStreamCreateWithFlags(&copyStream, cudaStreamNonBlocking));
+            SPH_CUDA(cudaEventCreateWithFlags(&taken, cudaEventDisableTiming));
+            SPH_CUDA(cudaEventCreateWithFlags(&copied, cudaEventDisableTiming));
+            SPH_CUDA(cudaMalloc(&dA, n * 16));
+            SPH_CUDA(cudaMalloc(&dB, n * 16));
+            SPH_CUDA(cudaMalloc(&dE, n * 4));
+            SPH_CUDA(cudaMalloc(&dSlot, n * 4));
+            SPH_CUDA(cudaMallocHost(&hA, n * 16));
+            SPH_CUDA(cudaMallocHost(&hB, n * 16));
+            SPH_CUDA(cudaMallocHost(&hE, n * 4));
+            SPH_CUDA(cudaMallocHost(&hSlot, n * 4));
+        } catch (...) { // a half-built object gets no destructor call: free what was made
+            release();
+            throw;
+        }
     }
-    ~CaptureBuffers() { // no throw: freeing after a failed constructor or during unwinding
+    ~CaptureBuffers() { release(); }
+    void release() noexcept { // no throw: also during unwinding
         for (void* p : {(void*)dA, (void*)dB, (void*)dE, (void*)dSlot})
             if (p)
                 cudaFree(p);
@@ -49,6 +55,14 @@ struct CaptureBuffers {
             cudaEventDestroy(copied);
         if (copyStream)
             cudaStreamDestroy(copyStream);
+        dA = dB = nullptr;
+        dE = nullptr;
+        dSlot = nullptr;
+        hA = hB = nullptr;
+        hE = nullptr;
+        hSlot = nullptr;
+        taken = copied = nullptr;
+        copyStream = nullptr;
     }
     CaptureBuffers(const CaptureBuffers&) = delete;
     CaptureBuffers& operator=(const CaptureBuffers&) = delete;
@@ -84,15 +98,20 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
     // A capture still held (not yet collected) keeps its buffers; this one gets new ones.
     // Where the card has no room for the ~80 B per particle of the snapshot (device and pinned), the state is
     // downloaded now instead: slower output, the same result.
+    // After one failure to allocate them (for this particle count) every later write downloads directly.
+    if (captureFailedFor_ == n_)
+        return Engine<D>::captureState();
     if (!capture_ || capture_->n != N || capture_.use_count() > 1) {
         capture_.reset();
         try {
             capture_ = std::make_shared<CaptureBuffers>(N, hostStep_);
         } catch (const Error&) {
             (void)cudaGetLastError(); // an out-of-memory error is not sticky; clear it
+            captureFailedFor_ = n_;
             return Engine<D>::captureState();
         }
     }
+    capture_->hostStep_ = hostStep_;
     CaptureBuffers& b = *capture_;
     SPH_CUDA(cudaMemcpyAsync(b.dA, v_.A, N * 16, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(b.dB, v_.B, N * 16, cudaMemcpyDeviceToDevice, stream_));
