@@ -21,9 +21,10 @@ template <int D> void expectAgreement(const test::LoadedCase<D>& c, long steps) 
     RunResult<D> gpu = runSteps<D>(EngineChoice::cuda, c, steps);
     double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
     double eRel = std::abs(cpu.dg.totalEnergy() - gpu.dg.totalEnergy()) / std::abs(cpu.dg.totalEnergy());
-    std::printf("[agreement %dD] %ld steps: t_cpu = %.9g s, t_gpu = %.9g s, RMS dx-relative position difference "
-                "= %.3e, energy rel diff = %.3e\n",
-                D, steps, cpu.ts.time, gpu.ts.time, rms, eRel);
+    std::printf(
+        "[agreement %dD] %ld steps: t_cpu = %.9g s, t_gpu = %.9g s, RMS dx-relative position difference "
+        "= %.3e, energy rel diff = %.3e\n",
+        D, steps, cpu.ts.time, gpu.ts.time, rms, eRel);
     EXPECT_LT(rms, 1e-3);
     EXPECT_EQ(cpu.dg.fluidMass, gpu.dg.fluidMass); // mass is carried, never integrated: identical
     EXPECT_LT(eRel, 1e-4);
@@ -47,7 +48,8 @@ TEST(CudaEngine, AgreesWithCpuOnDamBreakObstacleLeapfrog) {
 }
 
 // The CUDA engine re-sorts only when the Verlet skin is used up (StepKernels.cuh, storeState); the CPU engine
-// here tests every pair of particles at every evaluation. 600 steps take the flow to ~3 m/s, i.e. many re-sorts.
+// here tests every pair of particles at every evaluation. 600 steps take the flow to ~3 m/s, i.e. many
+// re-sorts.
 TEST(CudaEngine, VerletSkinRuleMatchesAllPairs) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
@@ -56,7 +58,8 @@ TEST(CudaEngine, VerletSkinRuleMatchesAllPairs) {
     RunResult<2> cpu = runSteps<2>(EngineChoice::cpu, allPairs, 600);
     RunResult<2> gpu = runSteps<2>(EngineChoice::cuda, c, 600);
     double rms = test::rmsPositionDifference(cpu.ps, gpu.ps) / c.meta.dx;
-    std::printf("[skin vs allPairs] 600 steps to t = %.4f s, max speed %.3f m/s: RMS position difference / dx = %.3e\n",
+    std::printf("[skin vs allPairs] 600 steps to t = %.4f s, max speed %.3f m/s: RMS position difference / "
+                "dx = %.3e\n",
                 cpu.ts.time, cpu.dg.maxSpeed, rms);
     EXPECT_GT(cpu.dg.maxSpeed, 2.0); // the flow moved far enough to need several re-sorts
     EXPECT_LT(rms, 1e-3);
@@ -69,7 +72,8 @@ TEST(CudaEngine, AgreesWithCpuIn3D) {
 }
 
 #ifdef SPHFOAM_HAVE_CUDA
-template <int D> void compareNeighbourSets(unsigned seed, std::size_t n) {
+// The cloud fills [0, 1)^D of a domain [0, domain]^D (a large domain: many cells, most of them empty).
+template <int D> void compareNeighbourSets(unsigned seed, std::size_t n, double domain = 1.0) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     ParticleSet<D> ps;
@@ -79,8 +83,9 @@ template <int D> void compareNeighbourSets(unsigned seed, std::size_t n) {
             ps.x[k][i] = u(rng);
             ps.v[k][i] = 0;
         }
-        // Some points exactly on cell edges (multiples of the cell size 0.125): the clamped binning must keep them.
-        if (i % 7 == 0) ps.x[0][i] = 0.125 * double(i % 8);
+        // Some points on multiples of 0.125 (cell edges at R = 1): the clamped binning must keep them.
+        if (i % 7 == 0)
+            ps.x[0][i] = 0.125 * double(i % 8);
         ps.rho[i] = 1000;
         ps.e[i] = 0;
         ps.m[i] = 1;
@@ -91,27 +96,33 @@ template <int D> void compareNeighbourSets(unsigned seed, std::size_t n) {
     s.params.kernel = makeKernelParams<D, double>(KernelType::wendlandC2, 0.05);
     s.params.lj.r0 = 0.01;
     s.params.eos = {1000, 1e5, 7, 10};
-    s.verletSkin = 0.25; // cell = 0.125
+    s.verletSkin = 0.25; // reach + skin = 0.125
     s.meta.domainMin = {0, 0, 0};
-    s.meta.domainMax = {1, 1, 1};
+    s.meta.domainMax = {domain, domain, domain};
     const double radius = 0.1;
     auto gpu = cudaNeighbourSets<D>(s, ps, radius);
     std::array<const double*, D> x;
-    for (int k = 0; k < D; ++k) x[k] = ps.x[k].data();
+    for (int k = 0; k < D; ++k)
+        x[k] = ps.x[k].data();
     NeighbourList<D> ref;
     ref.buildAllPairs(x, n, radius);
     std::size_t mismatched = 0, ambiguous = 0;
     for (std::size_t i = 0; i < n; ++i) {
         std::vector<std::uint32_t> want(ref.begin(i), ref.end(i));
-        if (want == gpu[i]) continue;
+        if (want == gpu[i])
+            continue;
         // The GPU compares float distances: only pairs within float rounding of the radius may differ.
         std::vector<std::uint32_t> diff;
-        std::set_symmetric_difference(want.begin(), want.end(), gpu[i].begin(), gpu[i].end(), std::back_inserter(diff));
+        std::set_symmetric_difference(want.begin(), want.end(), gpu[i].begin(), gpu[i].end(),
+                                      std::back_inserter(diff));
         for (auto j : diff) {
             double r2 = 0;
-            for (int k = 0; k < D; ++k) r2 += (ps.x[k][i] - ps.x[k][j]) * (ps.x[k][i] - ps.x[k][j]);
-            if (std::abs(std::sqrt(r2) - radius) < 1e-6) ++ambiguous;
-            else ++mismatched;
+            for (int k = 0; k < D; ++k)
+                r2 += (ps.x[k][i] - ps.x[k][j]) * (ps.x[k][i] - ps.x[k][j]);
+            if (std::abs(std::sqrt(r2) - radius) < 1e-6)
+                ++ambiguous;
+            else
+                ++mismatched;
         }
     }
     EXPECT_EQ(mismatched, 0u);
@@ -127,11 +138,18 @@ TEST(CudaNeighbours, MatchBruteForce3D) {
     SPH_REQUIRE_GPU();
     compareNeighbourSets<3>(3, 8000);
 }
+// 5^3 m^3 in cells of 0.125/3 m: 1.7M cells, so the cell-table scan runs its carry over > 256 tiles
+// (CellSortKernels.cuh).
+TEST(CudaNeighbours, MatchBruteForceManyCells3D) {
+    SPH_REQUIRE_GPU();
+    compareNeighbourSets<3>(4, 8000, 5.0);
+}
 #endif
 
 TEST(CudaEngine, EngineCudaWithoutDeviceIsAClearError) {
     std::string why;
-    if (cudaEngineAvailable(why)) GTEST_SKIP() << "a CUDA device is present; this test checks the no-device path";
+    if (cudaEngineAvailable(why))
+        GTEST_SKIP() << "a CUDA device is present; this test checks the no-device path";
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
     std::string log;
     try {
