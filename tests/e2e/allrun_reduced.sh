@@ -79,6 +79,15 @@ check "log.sphSeed: 4096 fluid particles" grep -qE "fluid particles +: 4096" log
 check "log.sphSeed: 1024 boundary particles" grep -qE "boundary particles +: 1024" log.sphSeed
 check "log.sphFoam names its engine" grep -qE "^Engine +: (cpu|cuda)" log.sphFoam
 grep -E "^Engine|^Steps|^ExecutionTime" log.sphFoam | tail -n 3
+# The write-time blocks are logged by the solver thread when the writer task has finished (the writes overlap
+# the steps): one "Time =" line per written time after 0, in increasing order, each followed by its mass line,
+# and the count of writes at the end.
+logged_times=$(awk '$1 == "Time" && $2 == "=" {print $3}' log.sphFoam)
+check "log.sphFoam: one Time block per write, in order (got: $(echo $logged_times))" \
+    test "$(echo $logged_times)" = "$(awk -v e="$END_TIME" -v w="$WRITE_INTERVAL" 'BEGIN {for (i = 1; i * w <= e + 1e-9; ++i) printf "%.10g ", i * w}' | sed 's/ $//')"
+check "log.sphFoam: a mass line in every Time block" \
+    test "$(grep -c '^mass = ' log.sphFoam)" = "$(echo "$logged_times" | grep -c .)"
+check "log.sphFoam: the writes' cost line" grep -qE "^Writes = $(echo "$logged_times" | grep -c .)  capture = [0-9.]+ s  waiting for the writer = [0-9.]+ s$" log.sphFoam
 
 # --- time directories: 0 (sphSeed) and every writeInterval up to endTime
 expected_times=$(awk -v e="$END_TIME" -v w="$WRITE_INTERVAL" 'BEGIN {for (i = 0; i * w <= e + 1e-9; ++i) printf "%.10g\n", i * w}')
