@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests sanitize mpi seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -15,6 +15,7 @@ if has build; then
   log build
   cmake -S . -B $B -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUTDIR/configure.log" 2>&1 || { tail -30 "$OUTDIR/configure.log"; exit 1; }
   cmake --build $B -j16 --target sph sphFoam sphSeed sphBenchmark sphGpuTests > "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; exit 1; }
+  if has mpi; then cmake --build $B -j16 --target sphMpiTests >> "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; }; fi
   echo "sm_90 check:"; cuobjdump --list-elf $B/libsph/libsph.so | head -3; cuobjdump --list-ptx $B/libsph/libsph.so | head -2
 fi
 if has tests; then
@@ -36,6 +37,26 @@ if has sanitize; then
       ((rc == 0)) || grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/sanitizer-$tool-$part.log" | tail -12
     done
   done
+fi
+if has mpi; then
+  log mpi
+  # The CUDA engine per rank (issue 6): the decomposed runs on 2 ranks sharing this GPU against the serial
+  # CUDA engine, then the cost of decomposing on one GPU: damBreak3D (dx = 0.01 m) for 0.02 s, serial and
+  # -parallel on 1 and 2 ranks (steps/s from the logs).
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=4
+  mpirun --oversubscribe -np 2 $B/tests/mpi/sphMpiTests --gtest_filter='ParallelCuda.*' 2>&1 | tee "$OUTDIR/mpi-cuda-tests.log" | grep -E "CUDA ranks|OK|FAILED|PASSED|SKIPPED|Failure|Expected|Which is|actual" | head -30
+  w=$(mktemp -d); cp -a cases/damBreak3D "$w/serial"
+  sed -i 's/^endTime:.*/endTime: 0.02/' "$w/serial/system/controlDict"
+  $B/applications/sphSeed -case "$w/serial" > "$w/serial/log.sphSeed" 2>&1 || tail -5 "$w/serial/log.sphSeed"
+  cp -a "$w/serial" "$w/np1"; cp -a "$w/serial" "$w/np2"
+  printf 'numberOfSubdomains: %s\nmethod: simple\naxis: x\nmigrationInterval: 20\n' 1 > "$w/np1/system/decomposeParDict"
+  printf 'numberOfSubdomains: %s\nmethod: simple\naxis: x\nmigrationInterval: 20\n' 2 > "$w/np2/system/decomposeParDict"
+  $B/applications/sphFoam -case "$w/serial" -engine cuda > "$OUTDIR/mpi-serial.log" 2>&1; echo "serial rc=$?"
+  for np in 1 2; do
+    mpirun --oversubscribe -np $np $B/applications/sphFoam -case "$w/np$np" -engine cuda -parallel > "$OUTDIR/mpi-np$np.log" 2>&1; echo "np$np rc=$?"
+  done
+  for f in serial np1 np2; do echo "$f: $(grep -E '^Engine|^Particles' "$OUTDIR/mpi-$f.log" | tr '\n' ' ') $(grep -E 'steps/s|ExecutionTime' "$OUTDIR/mpi-$f.log" | tail -2 | tr '\n' ' ')"; done
+  rm -rf "$w"
 fi
 if has seed; then
   log seed

@@ -150,6 +150,9 @@ std::unique_ptr<Engine<D>> makeEngine(EngineChoice choice, const EngineSettings<
 
 // Whether this build has the CUDA engine and a usable device; why explains a "no".
 bool cudaEngineAvailable(std::string& why);
+// -parallel: makes device localRank % (devices on the node) current for this process, before its engine is
+// made, and says which ("GPU 1 of 4"); "" where there is no usable device.
+std::string selectCudaDeviceForRank(int localRank);
 // "NVIDIA H100 80GB HBM3, sm_90, 132 SMs, 79.2 GiB", or why there is none.
 std::string cudaDeviceName();
 

@@ -16,6 +16,15 @@ bool cudaEngineAvailable(std::string& why) {
 #endif
 }
 
+std::string selectCudaDeviceForRank(int localRank) {
+#ifdef SPHFOAM_HAVE_CUDA
+    return cudaSelectDevice(localRank);
+#else
+    (void)localRank;
+    return "";
+#endif
+}
+
 std::string cudaDeviceName() {
     std::string why;
     if (!cudaEngineAvailable(why)) return "none (" + why + ")";

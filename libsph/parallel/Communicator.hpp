@@ -34,6 +34,8 @@ class Communicator {
     Communicator(); // MPI_COMM_WORLD; MPI must be initialised
     int rank() const { return rank_; }
     int size() const { return size_; }
+    // This rank's index among the ranks on its node (MPI_COMM_TYPE_SHARED): which GPU it takes. Collective.
+    int localRank() const;
 
     double min(double x) const;
     double max(double x) const;

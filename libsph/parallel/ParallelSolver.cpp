@@ -44,6 +44,7 @@ template <int D> class ParallelTimeLoop {
         TimeState ts;
         std::string note;
         collectively(comm_, [&] { setup(ps, carried, ts, note); });
+        makeRankEngine(note);
         exchange_.emplace(comm_, initialBounds(comm_, decomp_, meta_, ps),
                           interactionRadius(settings_.params));
         exchange_->migrate(ps, &carried); // rank 0 read the whole state: every particle goes to its owner
@@ -150,13 +151,33 @@ template <int D> class ParallelTimeLoop {
                 "type dynamic)");
         if (ts.deltaT <= 0)
             ts.deltaT = dicts_.control.deltaT;
+    }
+
+    // One engine per rank, the same kind on every rank: CUDA (one GPU per rank, localRank % GPUs on the node)
+    // when asked for or, with auto, when every rank has a usable device; the CPU engine otherwise.
+    // Collective, and outside setup, where a rank that failed alone would leave the others waiting here.
+    void makeRankEngine(std::string& note) {
         const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
-        if (choice == EngineChoice::cuda)
-            throw Error("sphFoam -parallel runs the CPU engine on every rank; the CUDA engine does not run "
-                        "decomposed yet (use engine cpu or auto, or run without -parallel)");
-        if (choice == EngineChoice::automatic)
-            note = "engine auto: -parallel runs the CPU engine on every rank (no CUDA engine per rank yet)\n";
-        engine_ = makeEngine<D>(EngineChoice::cpu, settings_, note);
+        std::string why, device;
+        bool gpu = false;
+        if (choice != EngineChoice::cpu) {
+            device = selectCudaDeviceForRank(comm_.localRank());
+            gpu = cudaEngineAvailable(why);
+        }
+        const bool gpuEverywhere = comm_.min(gpu ? 1.0 : 0.0) > 0;
+        collectively(comm_, [&] {
+            if (choice == EngineChoice::cuda && !gpuEverywhere)
+                throw Error("engine cuda requested with -parallel but " +
+                            (gpu ? std::string("another rank has no usable CUDA device") : why));
+            if (choice == EngineChoice::automatic && !gpuEverywhere)
+                note += "engine auto: not every rank has a usable CUDA device (" +
+                        (gpu ? std::string("another rank has none") : why) +
+                        "); the CPU engine on every rank\n";
+            const bool cuda = choice != EngineChoice::cpu && gpuEverywhere;
+            if (cuda && comm_.rank() == 0)
+                note += "engine cuda: one GPU per rank (rank 0: " + device + ")\n";
+            engine_ = makeEngine<D>(cuda ? EngineChoice::cuda : EngineChoice::cpu, settings_, note);
+        });
     }
 
     // The engine's owned particles (and carried rates) back into ps, without the halo behind them.

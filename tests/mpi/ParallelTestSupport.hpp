@@ -58,9 +58,11 @@ void checkIdSet(const Communicator& comm, const DomainExchange<D>& ex, const Par
 // Distributes the case's particles (all on rank 0 at first, as sphFoam reads them) over the bounds, then
 // advances `steps` steps in chunks of `chunk`, migrating after each chunk and, every rebalanceEvery steps
 // (0: never), moving the bounds to equal fluid counts first.
+// engine: cpu, or cuda (one GPU per rank; the caller makes sure every rank has one).
 template <int D>
 DecomposedRun<D> runDecomposed(const SeededCase<D>& c, const EngineSettings<D>& s, const SlabBounds& bounds,
-                               long steps, long chunk, long rebalanceEvery = 0) {
+                               long steps, long chunk, long rebalanceEvery = 0,
+                               EngineChoice engineChoice = EngineChoice::cpu) {
     const Communicator comm;
     DecomposedRun<D> out;
     ParticleSet<D> ps;
@@ -70,7 +72,9 @@ DecomposedRun<D> runDecomposed(const SeededCase<D>& c, const EngineSettings<D>& 
     DomainExchange<D> ex(comm, bounds, interactionRadius(s.params));
     out.migrated += comm.sum((long long)ex.migrate(ps));
     checkIdSet(comm, ex, ps, n, "initial distribution", out.problems);
-    CpuEngine<D> engine(s);
+    std::string note;
+    const auto enginePtr = makeEngine<D>(engineChoice, s, note);
+    Engine<D>& engine = *enginePtr;
     engine.setHaloExchange(&ex);
     TimeState ts;
     ts.deltaT = s.deltaT;
@@ -111,8 +115,12 @@ DecomposedRun<D> runDecomposed(const SeededCase<D>& c, const EngineSettings<D>& 
     return out;
 }
 
-template <int D> ParticleSet<D> runSerial(const SeededCase<D>& c, const EngineSettings<D>& s, long steps) {
-    CpuEngine<D> engine(s);
+template <int D>
+ParticleSet<D> runSerial(const SeededCase<D>& c, const EngineSettings<D>& s, long steps,
+                         EngineChoice engineChoice = EngineChoice::cpu) {
+    std::string note;
+    const auto enginePtr = makeEngine<D>(engineChoice, s, note);
+    Engine<D>& engine = *enginePtr;
     TimeState ts;
     ts.deltaT = s.deltaT;
     engine.setState(c.particles, ts);

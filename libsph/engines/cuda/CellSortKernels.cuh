@@ -4,7 +4,8 @@
 // All kernels return at once unless ctrl->needSort is set. The sort opens every captured graph; a step that
 // uses up the skin sets needSort, which halts the graph's remaining steps until the next graph sorts. Within
 // a cell, particles are ordered by slot, which makes the order - and so every summation order - independent
-// of atomic timing: runs are reproducible.
+// of atomic timing: runs are reproducible. Kernels without template parameters are static: each translation
+// unit that includes this header (CudaEngine.cu, CudaEngineDecomposed.cu) has its own copy.
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/StepKernels.cuh"
 #include <algorithm>
@@ -30,7 +31,7 @@ inline int scanTiles(long long count) {
     return int((count + kScanTile - 1) / kScanTile);
 }
 
-__global__ void kSortClear(const Control* ctrl, std::uint32_t* table, int count) {
+static __global__ void kSortClear(const Control* ctrl, std::uint32_t* table, int count) {
     if (sortSkipped(ctrl))
         return;
     for (long long i = blockIdx.x * (long long)blockDim.x + threadIdx.x; i < count;
@@ -50,7 +51,7 @@ template <int D> __global__ void kSortAssign(DeviceView<D> v, std::uint32_t* cel
 }
 
 // Exclusive scan of each tile of kScanTile entries, in place; the tile's total to tileSum[tile].
-__global__ void __launch_bounds__(kScanThreads)
+static __global__ void __launch_bounds__(kScanThreads)
     kScanTilesInPlace(const Control* ctrl, std::uint32_t* data, int count, std::uint32_t* tileSum) {
     if (sortSkipped(ctrl))
         return;
@@ -76,7 +77,7 @@ __global__ void __launch_bounds__(kScanThreads)
 }
 
 // Exclusive scan of the tile totals by one block, kScanThreads totals a pass with a running carry.
-__global__ void __launch_bounds__(kScanThreads)
+static __global__ void __launch_bounds__(kScanThreads)
     kScanTileSums(const Control* ctrl, std::uint32_t* tileSum, int tiles) {
     if (sortSkipped(ctrl))
         return;
@@ -95,7 +96,7 @@ __global__ void __launch_bounds__(kScanThreads)
 }
 
 // Adds each tile's offset: the table now holds each cell's first entry.
-__global__ void __launch_bounds__(kScanThreads)
+static __global__ void __launch_bounds__(kScanThreads)
     kAddTileOffsets(const Control* ctrl, std::uint32_t* data, int count, const std::uint32_t* tileSum) {
     if (sortSkipped(ctrl))
         return;
@@ -117,7 +118,8 @@ __global__ void kSortScatter(DeviceView<D> v, const std::uint32_t* cellOf, const
         perm[v.cellStart[cellOf[i]] + rank[i]] = std::uint32_t(i);
 }
 
-// Insertion sort of each cell's entries by slot: cells hold a few tens of particles.
+// Insertion sort of each cell's entries by slot: cells hold a few tens of particles. The key keeps the halo
+// bit, so a cell lists this rank's particles before the halo copies (-parallel).
 template <int D> __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t* perm, int numCells) {
     if (sortSkipped(v.ctrl))
         return;
@@ -136,7 +138,7 @@ template <int D> __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t
     }
 }
 
-__global__ void kSortDone(Control* c) {
+static __global__ void kSortDone(Control* c) {
     if (!c->needSort || c->done || c->fault)
         return;
     c->needSort = 0;
@@ -176,7 +178,7 @@ __global__ void kNeighbourCounts(DeviceView<D> v, float radius2, std::uint32_t* 
         if (j == std::uint32_t(i) || norm2(xi - xyz<D>(v.A[j])) >= radius2)
             return;
         if (out)
-            out[base + c] = v.slot[j] & ~kBoundaryBit;
+            out[base + c] = v.slot[j] & kSlotIndexMask;
         ++c;
     });
     if (count)

@@ -93,11 +93,12 @@ template <int D> void CudaEngine<D>::release() {
     deviceBytes_ = 0;
 }
 
-template <int D> void CudaEngine<D>::allocate(int n) {
+template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     release();
     n_ = n;
+    capacity_ = capacity;
     const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
-    const std::size_t N = std::size_t(n), C = std::size_t(numCells_) + 1;
+    const std::size_t N = std::size_t(capacity), C = std::size_t(numCells_) + 1;
     const std::size_t tiles = std::size_t(scanTiles((long long)C));
     // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), and either the
     // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 104 B, plus the cell
@@ -109,7 +110,8 @@ template <int D> void CudaEngine<D>::allocate(int n) {
         throw Error(fmt::format(
             fmt::runtime("the case needs {:.2f} GiB of GPU memory for {} particles ({:.0f} B each) but the "
                          "card has {:.2f} GiB free of {:.2f} GiB"),
-            need / 1073741824.0, n, double(need) / double(n), freeB / 1073741824.0, totalB / 1073741824.0));
+            need / 1073741824.0, capacity, double(need) / double(std::max(capacity, 1)), freeB / 1073741824.0,
+            totalB / 1073741824.0));
     auto alloc = [&](std::size_t bytes) {
         void* p = nullptr;
         SPH_CUDA(cudaMalloc(&p, bytes));
@@ -144,8 +146,8 @@ template <int D> void CudaEngine<D>::allocate(int n) {
 }
 
 template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
-    if (ps.size() >= (1u << 31))
-        throw Error("the CUDA engine holds at most 2^31 particles");
+    if (ps.size() >= (1u << 30))
+        throw Error("the CUDA engine holds at most 2^30 particles");
     host_ = ps;
     captureTemplate_ = std::make_shared<const ParticleSet<D>>(ps);
     v_.massFluid = v_.massBoundary = 0;
@@ -158,7 +160,11 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
             throw Error("the CUDA engine needs one mass per particle kind; particle " +
                         std::to_string(ps.id[i]) + " differs");
     }
-    allocate(int(ps.size()));
+    nOwned_ = int(ps.size());
+    // -parallel: room for the halo copies too (a refresh that brings more grows the arrays)
+    const long long room = halo_ ? (long long)ps.size() * 5 / 4 + 4096 : (long long)ps.size();
+    allocate(int(ps.size()), int(std::min<long long>(room, (1ll << 30) - 1)));
+    inSetStateOrder_ = true;
     uploadGhosts(ps);
     for (std::size_t i = 0; i < ps.size(); ++i) {
         float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
@@ -206,7 +212,8 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
         if (t == 1 || t == 4 || t == 8 || t == 16 || t == 32)
             threadsPerParticle_ = t;
     }
-    buildGraph();
+    if (!halo_)
+        buildGraph(); // -parallel steps are launched one by one (advanceDecomposed)
 }
 
 template <int D> void CudaEngine<D>::enqueueSort() {
@@ -241,6 +248,10 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     if (v_.RaOld) {
         permute4(v_.RaOld, nullptr);
         permute4(v_.RbOld, nullptr);
+    }
+    if (halo_ && v_.A0) { // -parallel sorts between the predictor and the corrector too
+        permute4(v_.A0, nullptr);
+        permute4(v_.V0, nullptr);
     }
     kSortDone<<<1, 1, 0, stream_>>>(v_.ctrl);
     SPH_CUDA_LAUNCH("cell sort");
@@ -324,6 +335,28 @@ template <int D> template <int TPP> void CudaEngine<D>::enqueueStepWith() {
     SPH_CUDA_LAUNCH("step kernels");
 }
 
+template <int D>
+void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid) {
+    switch (threadsPerParticle_) {
+    case 1:
+        ForceLaunch<D, 1>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        break;
+    case 4:
+        ForceLaunch<D, 4>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        break;
+    case 8:
+        ForceLaunch<D, 8>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        break;
+    case 16:
+        ForceLaunch<D, 16>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        break;
+    default:
+        ForceLaunch<D, 32>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        break;
+    }
+    SPH_CUDA_LAUNCH("force");
+}
+
 template <int D> void CudaEngine<D>::enqueueStep() {
     switch (threadsPerParticle_) {
     case 1:
@@ -369,6 +402,8 @@ template <int D> Control CudaEngine<D>::readControl() {
 }
 
 template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSteps) {
+    if (halo_)
+        return advanceDecomposed(tTarget, maxSteps);
     AdvanceResult res;
     int limit = int(std::min<long>(maxSteps, 1 << 30));
     kBeginAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit);
@@ -388,6 +423,11 @@ template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSt
             lastDt_ = std::max(1e-30, double(c.dt));
     }
     res.steps = long(c.step - startStep);
+    faultResult(c, res);
+    return res;
+}
+
+template <int D> void CudaEngine<D>::faultResult(const Control& c, AdvanceResult& res) const {
     if (c.fault) {
         res.fault = true;
         std::size_t slot = std::size_t(c.faultSlot);
@@ -402,7 +442,6 @@ template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSt
                 fmt::format(fmt::runtime("{} at particle id {} (rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])"),
                             what, host_.id[slot], c.faultValue, v_.step.rhoMin, v_.step.rhoMax);
     }
-    return res;
 }
 
 template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts) {
@@ -459,7 +498,7 @@ template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbou
     cudaFree(dOut);
     std::vector<std::vector<std::uint32_t>> sets(N);
     for (std::size_t k = 0; k < N; ++k) {
-        auto& s = sets[slots[k] & ~kBoundaryBit];
+        auto& s = sets[slots[k] & kSlotIndexMask];
         s.assign(flat.begin() + offsets[k], flat.begin() + offsets[k + 1]);
         std::sort(s.begin(), s.end());
     }

@@ -31,14 +31,27 @@ template <int D> class CudaEngine final : public Engine<D> {
     void importCarried(const CarriedState<D>& c) override;
     std::size_t fluidOutsideDomain() override;
 
+    // -parallel (CudaEngineDecomposed.cu): this engine integrates the particles of setState, this rank's
+    // own, and reads the halo copies that h appends before every rate evaluation.
+    void setHaloExchange(HaloExchange<D>* h) override;
+
     // Test hook: the neighbours within radius of every particle (as setState indices), found by the device's
     // cell traversal after a sort.
     std::vector<std::vector<std::uint32_t>> neighbourSets(double radius);
 
   private:
     void release();
-    void allocate(int n);
+    // n entries in use, room for capacity (>= n: -parallel keeps room for the halo behind the owned ones).
+    void allocate(int n, int capacity);
     void enqueueSort();
+    void enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid);
+    void faultResult(const Control& c, AdvanceResult& res) const;
+    // -parallel (CudaEngineDecomposed.cu): the host-driven step loop, a step at a time with the collective
+    // calls of the CPU engine; the halo refresh; growing the arrays while keeping the owned entries.
+    AdvanceResult advanceDecomposed(double tTarget, long maxSteps);
+    void refreshHalo();
+    void unpackDeviceStateOwned();
+    void ensureCapacity(int entries);
     void enqueueStep();
     template <int TPP> void enqueueStepWith();
     void buildGraph();
@@ -49,7 +62,12 @@ template <int D> class CudaEngine final : public Engine<D> {
 
     EngineSettings<D> s_;
     DeviceView<D> v_{};
-    int n_ = 0;
+    int n_ = 0;        // entries on the device: the owned particles, then (-parallel) the halo copies
+    int nOwned_ = 0;   // particles given to setState
+    int capacity_ = 0; // entries the per-particle arrays have room for
+    HaloExchange<D>* halo_ = nullptr;
+    ParticleSet<D> haloSet_;     // -parallel: the owned particles plus the halo of the last refresh
+    bool inSetStateOrder_ = true; // the owned entries are at [0, nOwned_) in setState order (no sort since)
     int numCells_ = 0;
     std::size_t deviceBytes_ = 0;
     long long hostStep_ = -1;

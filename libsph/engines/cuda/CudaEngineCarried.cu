@@ -24,7 +24,7 @@ struct DomainBounds {
 // so it agrees with the host-side removal in the solver, which sees the same values after getState.
 template <int D> __global__ void kCountOutsideDomain(DeviceView<D> v, DomainBounds b, unsigned* count) {
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= v.n || (v.slot[i] & kBoundaryBit))
+    if (i >= v.n || (v.slot[i] & (kBoundaryBit | kHaloBit)))
         return;
     const float4 a = v.A[i];
     const double x[3] = {a.x, a.y, a.z};
@@ -40,15 +40,17 @@ template <int D> CarriedState<D> CudaEngine<D>::exportCarried() {
     const Control ctrl = readControl();
     if (!ctrl.ratesValid)
         return c; // no step since setState: the next step evaluates afresh anyway
-    const std::size_t N = std::size_t(n_);
+    const std::size_t N = std::size_t(n_); // entries on the device: the owned particles, then any halo
     std::vector<float4> ra(N), rb(N);
     SPH_CUDA(cudaMemcpyAsync(ra.data(), v_.RaOld, N * 16, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(rb.data(), v_.RbOld, N * 16, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinSlot_, v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaStreamSynchronize(stream_));
-    c.resize(N);
+    c.resize(std::size_t(nOwned_));
     for (std::size_t k = 0; k < N; ++k) {
-        const std::size_t i = pinSlot_[k] & ~kBoundaryBit; // back to setState order
+        if (pinSlot_[k] & kHaloBit)
+            continue;
+        const std::size_t i = pinSlot_[k] & kSlotIndexMask; // back to setState order
         const float a[3] = {ra[k].x, ra[k].y, ra[k].z}, b[3] = {rb[k].x, rb[k].y, rb[k].z};
         for (int d = 0; d < D; ++d) {
             c.dvdt[d][i] = a[d];
@@ -66,7 +68,7 @@ template <int D> CarriedState<D> CudaEngine<D>::exportCarried() {
 template <int D> void CudaEngine<D>::importCarried(const CarriedState<D>& c) {
     if (!carriesStateBetweenSteps() || c.empty())
         return;
-    const std::size_t N = std::size_t(n_);
+    const std::size_t N = std::size_t(nOwned_);
     if (c.size() != N)
         throw Error(fmt::format(
             fmt::runtime("carried integrator state for {} particles given to an engine holding {}"), c.size(),

@@ -44,6 +44,20 @@ bool cudaDeviceUsable(std::string& why) {
     return true;
 }
 
+std::string cudaSelectDevice(int localRank) {
+    int count = 0;
+    if (cudaGetDeviceCount(&count) != cudaSuccess || count == 0) {
+        cudaGetLastError();
+        return "";
+    }
+    const int dev = localRank % count;
+    if (cudaSetDevice(dev) != cudaSuccess) {
+        cudaGetLastError();
+        return "";
+    }
+    return fmt::format(fmt::runtime("GPU {} of {}"), dev, count);
+}
+
 std::string cudaDeviceDescription() {
     int dev = 0;
     cudaDeviceProp p{};

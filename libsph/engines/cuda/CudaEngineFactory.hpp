@@ -10,6 +10,8 @@ namespace sph {
 bool cudaDeviceUsable(std::string& why);
 // A one-line description of the device ("NVIDIA H100 80GB HBM3, 132 SMs, 79.1 GiB").
 std::string cudaDeviceDescription();
+// Makes device localRank % count current; "GPU k of count", or "" when there is none.
+std::string cudaSelectDevice(int localRank);
 
 template <int D> std::unique_ptr<Engine<D>> makeCudaEngine(const EngineSettings<D>& s);
 

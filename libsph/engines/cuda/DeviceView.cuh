@@ -1,7 +1,8 @@
 #pragma once
 // The device-side view of the CUDA engine's arrays, passed by value to every kernel (one struct instead of
 // long pointer lists). Arrays are in cell-sorted order; `slot` maps each entry back to the particle's index
-// in the host set given to setState, with bit 31 marking boundary particles.
+// in the host set given to setState, with bit 31 marking boundary particles and bit 30 the halo copies of
+// another rank's particles (sphFoam -parallel), which are read as neighbours but never integrated.
 #include "neighbours/CellGrid.hpp"
 #include "physics/SphParams.hpp"
 #include <cstdint>
@@ -9,6 +10,8 @@
 namespace sph::cuda {
 
 constexpr std::uint32_t kBoundaryBit = 0x80000000u;
+constexpr std::uint32_t kHaloBit = 0x40000000u;
+constexpr std::uint32_t kSlotIndexMask = ~(kBoundaryBit | kHaloBit);
 
 // Scalars the step loop reads and writes on the device, so no step needs the host.
 struct Control {

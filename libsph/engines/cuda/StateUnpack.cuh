@@ -13,14 +13,16 @@ struct PinnedState {
     const float4* A;           // x, y, z, rho
     const float4* B;           // vx, vy, vz, p/rho^2
     const float* e;            // J/kg
-    const std::uint32_t* slot; // index in the setState set, bit 31 marking boundary particles
+    const std::uint32_t* slot; // index in the setState set, bits 31/30 marking boundary/halo particles
     std::size_t n;
 };
 
 // Scatters h into ps (already sized, with masses, kinds and ids): positions, velocities, densities, energies.
 template <int D> void unpackDeviceState(const PinnedState& h, ParticleSet<D>& ps) {
     for (std::size_t k = 0; k < h.n; ++k) {
-        const std::size_t i = h.slot[k] & ~kBoundaryBit;
+        if (h.slot[k] & kHaloBit)
+            continue; // another rank's particle (-parallel)
+        const std::size_t i = h.slot[k] & kSlotIndexMask;
         const float4 a = h.A[k], b = h.B[k];
         const float xa[3] = {a.x, a.y, a.z}, va[3] = {b.x, b.y, b.z};
         for (int d = 0; d < D; ++d) {

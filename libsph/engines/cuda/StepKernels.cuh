@@ -47,10 +47,12 @@ __global__ void __launch_bounds__(128, MinBlocks)
         return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     float dtLocal = FLT_MAX;
-    const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
+    const std::uint32_t iSlot = i < v.n ? v.slot[i] : kHaloBit;
+    const bool iBoundary = iSlot & kBoundaryBit;
     const auto& prm = v.prm;
-    // DBC: boundary particles get their density rate as well (only that; they set no stable-step limit)
-    if (i < v.n && (!iBoundary || Scheme::boundary(prm) == BoundaryType::dynamic)) {
+    // DBC: boundary particles get their density rate as well (only that; they set no stable-step limit).
+    // Halo copies get none: their owner integrates them.
+    if (!(iSlot & kHaloBit) && (!iBoundary || Scheme::boundary(prm) == BoundaryType::dynamic)) {
         const float4 a = v.A[i], b = v.B[i];
         FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
@@ -104,9 +106,10 @@ __global__ void __launch_bounds__(kForceBlock)
     const unsigned groupMask = (TPP == 32 ? 0xffffffffu : ((1u << TPP) - 1u)) << groupBase;
     std::uint32_t* q = queue + 2 * (threadIdx.x - lane); // 2*TPP entries per group
     const auto& prm = v.prm;
-    const bool iBoundary = i < v.n && (v.slot[i] & kBoundaryBit);
-    // uniform within a group; DBC boundary particles get their density rate as well
-    const bool active = i < v.n && (!iBoundary || prm.boundary == BoundaryType::dynamic);
+    const std::uint32_t iSlot = i < v.n ? v.slot[i] : kHaloBit;
+    const bool iBoundary = iSlot & kBoundaryBit;
+    // uniform within a group; DBC boundary particles get their density rate as well, halo copies none
+    const bool active = !(iSlot & kHaloBit) && (!iBoundary || prm.boundary == BoundaryType::dynamic);
     ParticleRates<D, float> r = ParticleRates<D, float>::zero();
     FluidState<D, float> si;
     if (active) {
@@ -178,7 +181,7 @@ __global__ void __launch_bounds__(kForceBlock)
 
 // One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
 // and stops the advance when the target or the step limit is reached.
-__global__ void kComputeDt(Control* c, StepSettings s) {
+static __global__ void kComputeDt(Control* c, StepSettings s) {
     if (halted(c))
         return;
     const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
@@ -228,7 +231,7 @@ __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const 
                : (s.rho < v.step.rhoMin || s.rho > v.step.rhoMax) ? kFaultDensity
                                                                   : 0;
     if (code && atomicCAS(&v.ctrl->fault, 0, code) == 0) {
-        v.ctrl->faultSlot = int(v.slot[i] & ~kBoundaryBit);
+        v.ctrl->faultSlot = int(v.slot[i] & kSlotIndexMask);
         v.ctrl->faultValue = s.rho;
     }
 }
@@ -246,7 +249,7 @@ __device__ __forceinline__ void reportMove(Control* c, float distance) {
 // within the reach as long as no particle is farther than half the skin from where it was sorted. The sum of
 // the per-step maximum displacements bounds that distance; since the next force is evaluated after the next
 // step's motion, a re-sort is asked for once the sum plus two steps of the current maximum would exceed it.
-__global__ void kSkinCheck(Control* c, float skinHalf) {
+static __global__ void kSkinCheck(Control* c, float skinHalf) {
     if (c->done | c->fault | c->needSort)
         return;
     const float m = __uint_as_float(c->maxMoveBits);
@@ -258,14 +261,16 @@ __global__ void kSkinCheck(Control* c, float skinHalf) {
 
 // Fluid particles, and DBC boundary particles (`boundary`): those go through the same update (their rates
 // hold only d rho/dt) and keep only the density (boundaryDensityOnly); they report no move and no fault.
+// Halo copies (-parallel) are not updated.
 #define SPH_FLUID_THREAD                                                                                     \
     if (halted(v.ctrl))                                                                                      \
         return;                                                                                              \
     const int i = blockIdx.x * blockDim.x + threadIdx.x;                                                     \
     if (i >= v.n)                                                                                            \
         return;                                                                                              \
-    const bool boundary = v.slot[i] & kBoundaryBit;                                                          \
-    if (boundary && v.prm.boundary != BoundaryType::dynamic)                                                 \
+    const std::uint32_t slot = v.slot[i];                                                                    \
+    const bool boundary = slot & kBoundaryBit;                                                               \
+    if ((slot & kHaloBit) || (boundary && v.prm.boundary != BoundaryType::dynamic))                          \
         return;                                                                                              \
     const float dt = v.ctrl->dt;
 

@@ -1,0 +1,113 @@
+// The CUDA engine as the engine of every rank (one GPU per rank, or several ranks sharing one) against the
+// serial CUDA engine. Run on the GPU machine by bench/gpu_run.sh (stage mpi); where a rank has no usable
+// device every test is skipped with the reason.
+//
+// Bound: the halo copies sit behind a cell's own particles in the cell order, so the neighbour sums near a
+// slab bound run in another order than in the serial run: float round-off, which a dam break amplifies.
+// The bound is issue 3's for the CUDA engine against the CPU engine: RMS position difference below 1e-3 dx.
+#include "ParallelTestSupport.hpp"
+#include <cmath>
+#include <gtest/gtest.h>
+
+namespace sph::test {
+namespace {
+
+// Every rank picks its GPU and checks it; a rank without one makes every rank skip (the tests are
+// collective).
+bool everyRankHasAGpu(std::string& why) {
+    const Communicator comm;
+    selectCudaDeviceForRank(comm.localRank());
+    const bool gpu = cudaEngineAvailable(why);
+    const bool all = comm.min(gpu ? 1.0 : 0.0) > 0;
+    if (gpu && !all)
+        why = "another rank has no usable CUDA device";
+    return all;
+}
+
+struct Agreement {
+    double rmsOverDx = 0, maxOverDx = 0;
+    double massRelative = 0;
+    bool sameIds = true;
+};
+
+template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>& b, double dx) {
+    Agreement g;
+    double sum2 = 0, massA = 0, massB = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        g.sameIds = g.sameIds && a.id[i] == b.id[i];
+        double d2 = 0;
+        for (int k = 0; k < D; ++k)
+            d2 += (a.x[k][i] - b.x[k][i]) * (a.x[k][i] - b.x[k][i]);
+        sum2 += d2;
+        g.maxOverDx = std::max(g.maxOverDx, std::sqrt(d2) / dx);
+        massA += a.kind[i] == ParticleKind::fluid ? a.m[i] : 0.0;
+        massB += b.kind[i] == ParticleKind::fluid ? b.m[i] : 0.0;
+    }
+    g.rmsOverDx = a.size() ? std::sqrt(sum2 / double(a.size())) / dx : 0.0;
+    g.massRelative = massB > 0 ? std::abs(massA - massB) / massB : 0.0;
+    return g;
+}
+
+template <int D>
+void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir, IntegratorType integrator,
+                                           SlabBounds bounds, long steps, const char* name) {
+    std::string why;
+    if (!everyRankHasAGpu(why))
+        GTEST_SKIP() << "no usable CUDA device: " << why;
+    const Communicator comm;
+    SeededCase<D> c = seedCaseInMemory<D>(caseDir);
+    c.settings.integrator = integrator;
+    const DecomposedRun<D> run = runDecomposed(c, c.settings, bounds, steps, 20, 0, EngineChoice::cuda);
+    ASSERT_FALSE(run.fault);
+    if (comm.rank() != 0)
+        return;
+    const ParticleSet<D> serial = runSerial(c, c.settings, steps, EngineChoice::cuda);
+    ASSERT_EQ(run.all.size(), serial.size());
+    const Agreement g = compare(run.all, serial, c.meta.dx);
+    std::cout << "[ " << name << " ] " << comm.size() << " CUDA ranks, " << steps << " steps, "
+              << serial.size() << " particles: RMS |dx| / dx = " << g.rmsOverDx
+              << ", max |dx| / dx = " << g.maxOverDx << ", fluid mass difference " << g.massRelative << ", "
+              << run.migrated << " migrated (the initial distribution included)\n";
+    EXPECT_TRUE(g.sameIds);
+    EXPECT_LT(g.rmsOverDx, 1e-3);
+    EXPECT_EQ(g.massRelative, 0.0);
+}
+
+TEST(ParallelCuda, PredictorCorrector500StepsMatchSerialCuda) {
+    const Communicator comm;
+    expectDecomposedCudaMatchesSerialCuda<2>(mpiCaseDir(), IntegratorType::predictorCorrector,
+                                             columnCuts(comm.size()), 500, "cuda predictorCorrector");
+}
+
+TEST(ParallelCuda, Leapfrog500StepsMatchSerialCuda) {
+    const Communicator comm;
+    expectDecomposedCudaMatchesSerialCuda<2>(mpiCaseDir(), IntegratorType::leapfrog, columnCuts(comm.size()),
+                                             500, "cuda leapfrog");
+}
+
+TEST(ParallelCuda, SymplecticWithAnEmptyRankMatchesSerialCuda) {
+    // slabs along y, the last one above everything: a rank with no particle makes the same calls
+    const Communicator comm;
+    SlabBounds b = equalWidthSlabs(comm.size() - 1, 1, -1, 13);
+    b.cuts.push_back(20);
+    b.cutIds.push_back(SlabBounds::kWholePlane);
+    expectDecomposedCudaMatchesSerialCuda<2>(mpiCaseDir(), IntegratorType::symplectic, b, 200,
+                                             "cuda symplectic, empty rank");
+}
+
+TEST(ParallelCuda, ThreeDimensionsMatchSerialCuda) {
+    const Communicator comm;
+    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DSmall";
+    const SeededCase<3> c = seedCaseInMemory<3>(dir);
+    // equal-width slabs along x over the particles' extent
+    double lo = 1e300, hi = -1e300;
+    for (double x : c.particles.x[0]) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+    }
+    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator,
+                                             equalWidthSlabs(comm.size(), 0, lo, hi), 100, "cuda 3D");
+}
+
+} // namespace
+} // namespace sph::test
