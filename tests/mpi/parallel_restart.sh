@@ -8,6 +8,7 @@
 #  2. tests/data/damBreak3DSmall, 60 steps on 2 ranks (balanced along y) against the serial run (3D).
 #  3. numberOfSubdomains different from mpirun -np: exit 1, the message once, nothing written.
 #  4. a numerical fault on 2 ranks: exit 1, the message once, postProcessing/fault/<time>/ written.
+#  5. engine cuda with -parallel: runs with a GPU per rank, or (no GPU) exit 1 with the message once.
 set -euo pipefail
 src=$1
 build=$2
@@ -136,4 +137,18 @@ fi
 ls "$work"/fault/postProcessing/fault/*/fault.txt "$work"/fault/postProcessing/fault/*/particles > /dev/null ||
     fail "no fault diagnostic written"
 echo "parallel_restart: a numerical fault on 2 ranks: one message naming the particle, postProcessing/fault written"
+# 5. engine cuda with -parallel: one GPU per rank where there are GPUs; elsewhere (CI) exit 1 with one message
+cp -r "$src/tests/data/damBreak2DParallel" "$work/cuda"
+cp -r "$work/serial/0" "$work/cuda/"
+setkey "$work/cuda/system/controlDict" endTime 0.2
+if "$mpirun" --oversubscribe -np 2 "$bin/sphFoam" -case "$work/cuda" -parallel -engine cuda > "$work/cuda.log" 2>&1; then
+    grep -q "^Engine     : cuda on each of 2 MPI ranks" "$work/cuda.log" || { cat "$work/cuda.log"; fail "engine cuda: no CUDA engine per rank"; }
+    [[ -f $work/cuda/0.2/particles ]] || fail "engine cuda -parallel did not write 0.2"
+    echo "parallel_restart: engine cuda on 2 ranks ran (a GPU per rank)"
+else
+    [[ $(grep -c "engine cuda requested with -parallel but" "$work/cuda.log") -eq 1 ]] ||
+        { cat "$work/cuda.log"; fail "engine cuda -parallel without a GPU: not one clear message"; }
+    [[ ! -e $work/cuda/VTK ]] || fail "the failed engine cuda run wrote VTK/"
+    echo "parallel_restart: engine cuda -parallel without a GPU fails with one message"
+fi
 echo "parallel_restart: passed"
