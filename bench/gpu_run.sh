@@ -44,16 +44,16 @@ if has mpi; then
   # CUDA engine, then the cost of decomposing on one GPU: damBreak3D (dx = 0.01 m) for 0.02 s, serial and
   # -parallel on 1 and 2 ranks (steps/s from the logs).
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=4
-  mpirun --oversubscribe -np 2 $B/tests/mpi/sphMpiTests --gtest_filter='ParallelCuda.*' 2>&1 | tee "$OUTDIR/mpi-cuda-tests.log" | grep -E "CUDA ranks|OK|FAILED|PASSED|SKIPPED|Failure|Expected|Which is|actual" | head -30
+  timeout 300 mpirun --oversubscribe -np 2 $B/tests/mpi/sphMpiTests --gtest_filter='ParallelCuda.*' 2>&1 | tee "$OUTDIR/mpi-cuda-tests.log" | grep -E "CUDA ranks|OK|FAILED|PASSED|SKIPPED|Failure|Expected|Which is|actual" | head -30
   w=$(mktemp -d); cp -a cases/damBreak3D "$w/serial"
   sed -i 's/^endTime:.*/endTime: 0.02/' "$w/serial/system/controlDict"
   $B/applications/sphSeed -case "$w/serial" > "$w/serial/log.sphSeed" 2>&1 || tail -5 "$w/serial/log.sphSeed"
   cp -a "$w/serial" "$w/np1"; cp -a "$w/serial" "$w/np2"
   printf 'numberOfSubdomains: %s\nmethod: simple\naxis: x\nmigrationInterval: 20\n' 1 > "$w/np1/system/decomposeParDict"
   printf 'numberOfSubdomains: %s\nmethod: simple\naxis: x\nmigrationInterval: 20\n' 2 > "$w/np2/system/decomposeParDict"
-  $B/applications/sphFoam -case "$w/serial" -engine cuda > "$OUTDIR/mpi-serial.log" 2>&1; echo "serial rc=$?"
+  timeout 120 $B/applications/sphFoam -case "$w/serial" -engine cuda > "$OUTDIR/mpi-serial.log" 2>&1; echo "serial rc=$?"
   for np in 1 2; do
-    mpirun --oversubscribe -np $np $B/applications/sphFoam -case "$w/np$np" -engine cuda -parallel > "$OUTDIR/mpi-np$np.log" 2>&1; echo "np$np rc=$?"
+    timeout 120 mpirun --oversubscribe -np $np $B/applications/sphFoam -case "$w/np$np" -engine cuda -parallel > "$OUTDIR/mpi-np$np.log" 2>&1; echo "np$np rc=$?"
   done
   for f in serial np1 np2; do echo "$f: $(grep -E '^Engine|^Particles' "$OUTDIR/mpi-$f.log" | tr '\n' ' ') $(grep -E 'steps/s|ExecutionTime' "$OUTDIR/mpi-$f.log" | tail -2 | tr '\n' ' ')"; done
   rm -rf "$w"

@@ -51,14 +51,29 @@ struct Diagnostics {
 
 // The hook of the domain decomposition (libsph/parallel, sphFoam -parallel). An engine given one integrates
 // the particles passed to setState (this rank's own) and, before every rate evaluation, lets refresh() append
-// halo copies of other ranks' particles behind them, which it reads as neighbours but never integrates; it
-// sums each particle's neighbours in increasing id order (the serial order) and makes the step size, the
-// fault test and the choice to evaluate rates at the start of a step global (every rank then makes the same
-// collective calls, also one that owns no particle). Serial runs set none.
+// halo copies of other ranks' particles behind them, which it reads as neighbours but never integrates, and
+// makes the step size, the fault test and the choice to evaluate rates at the start of a step global (every
+// rank then makes the same collective calls, also one that owns no particle). The CPU engine sums each
+// particle's neighbours in increasing id order (the serial order: bit-identical runs); the CUDA engine in
+// cell order, a cell's own particles before its halo copies (round-off agreement). Serial runs set none.
+//
+// refresh() is bands() then exchange() on every particle; an engine that holds its particles elsewhere (the
+// CUDA engine) calls the two phases itself and hands exchange() only the particles inside some band.
+struct HaloBand {
+    double lo, hi; // m, along the slab axis: another rank needs the particles with lo <= x[axis] <= hi
+};
 template <int D> class HaloExchange {
   public:
     virtual ~HaloExchange() = default;
-    virtual void refresh(ParticleSet<D>& ps) = 0;  // ps: the setState particles first; resized
+    virtual void refresh(ParticleSet<D>& ps) = 0; // ps: the setState particles first; resized
+    virtual int axis() const = 0;                 // the slab axis
+    // Phase 1 (collective): this rank's owned extent [lo, hi] along the axis (lo > hi when it owns none);
+    // returns the bands the other ranks need from it, one per other rank.
+    virtual std::vector<HaloBand> bands(double lo, double hi) = 0;
+    // Phase 2 (collective): sends each of candidates (owned particles, in owned order, a superset of those
+    // inside the bands of phase 1) to every rank whose band holds it; returns the copies received, in the
+    // order refresh() appends them.
+    virtual ParticleSet<D> exchange(const ParticleSet<D>& candidates) = 0;
     virtual double globalMinDeltaT(double dt) = 0; // s, min over ranks; NaN when any rank's is NaN
     virtual bool anyRank(bool local) = 0;          // whether local is true on any rank
 };

@@ -16,25 +16,51 @@ DomainExchange<D>::DomainExchange(const Communicator& comm, SlabBounds bounds, d
 
 template <int D> void DomainExchange<D>::refresh(ParticleSet<D>& ps) {
     ps.resize(owned_);
-    const int me = comm_.rank(), ranks = comm_.size();
     const auto& c = ps.x[bounds_.axis];
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = 0; i < owned_; ++i) {
         lo = std::min(lo, c[i]);
         hi = std::max(hi, c[i]);
     }
+    bands(lo, hi);
+    const ParticleSet<D> in = exchange(ps);
+    const std::size_t n0 = ps.size();
+    ps.resize(n0 + in.size());
+    for (std::size_t j = 0; j < in.size(); ++j)
+        storeParticle(ps, n0 + j, packParticle(in, j));
+}
+
+template <int D> std::vector<HaloBand> DomainExchange<D>::bands(double lo, double hi) {
+    const int me = comm_.rank(), ranks = comm_.size();
     const std::vector<double> los = comm_.allgather(lo), his = comm_.allgather(hi);
-    // A hair wider than the radius, so a pair at one rounding inside it is never left out; a particle too
-    // many costs a copy, never a change in the result (the engine tests the distance itself).
-    const double w = haloWidth_ * (1 + 1e-9) + 1e-300;
+    // Wider than the radius by more than float rounding (the CUDA engine tests distances in float, which
+    // may accept a pair up to ~2e-7 relative beyond the radius), so such a pair is never left out; a particle
+    // too many costs a copy, never a change in the result (the engine tests the distance itself).
+    const double w = haloWidth_ * (1 + 1e-5) + 1e-300;
+    bands_.assign(
+        ranks, HaloBand{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
+    std::vector<HaloBand> out;
+    for (int s = 0; s < ranks; ++s)
+        if (s != me) {
+            bands_[s] = {los[s] - w, his[s] + w}; // an empty rank's (lo = inf, hi = -inf) holds nothing
+            out.push_back(bands_[s]);
+        }
+    return out;
+}
+
+template <int D> ParticleSet<D> DomainExchange<D>::exchange(const ParticleSet<D>& candidates) {
+    const int ranks = comm_.size();
+    const auto& c = candidates.x[bounds_.axis];
     std::vector<std::vector<ParticleRecord<D>>> sendTo(ranks);
-    for (std::size_t i = 0; i < owned_; ++i)
+    for (std::size_t i = 0; i < candidates.size(); ++i)
         for (int s = 0; s < ranks; ++s)
-            if (s != me && c[i] >= los[s] - w && c[i] <= his[s] + w)
-                sendTo[s].push_back(packParticle(ps, i));
+            if (c[i] >= bands_[s].lo && c[i] <= bands_[s].hi)
+                sendTo[s].push_back(packParticle(candidates, i));
     const auto in = comm_.exchange(sendTo);
-    appendParticles(ps, in);
+    ParticleSet<D> out;
+    appendParticles(out, in);
     halo_ = in.size();
+    return out;
 }
 
 template <int D> double DomainExchange<D>::globalMinDeltaT(double dt) {

@@ -21,6 +21,9 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
 
     // HaloExchange, called by the engine: ps holds owned() owned particles (plus the previous halo, dropped).
     void refresh(ParticleSet<D>& ps) override;
+    int axis() const override { return bounds_.axis; }
+    std::vector<HaloBand> bands(double lo, double hi) override;
+    ParticleSet<D> exchange(const ParticleSet<D>& candidates) override;
     double globalMinDeltaT(double dt) override;
     bool anyRank(bool local) override;
 
@@ -47,6 +50,7 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
     double haloWidth_;
     std::size_t owned_ = 0;
     std::size_t halo_ = 0;
+    std::vector<HaloBand> bands_; // of the last bands() call, indexed by rank (this rank's: empty)
 };
 
 } // namespace sph

@@ -7,6 +7,7 @@
 // The bound is issue 3's for the CUDA engine against the CPU engine: RMS position difference below 1e-3 dx.
 #include "ParallelTestSupport.hpp"
 #include <cmath>
+#include <cstdlib>
 #include <gtest/gtest.h>
 
 namespace sph::test {
@@ -26,25 +27,23 @@ bool everyRankHasAGpu(std::string& why) {
 
 struct Agreement {
     double rmsOverDx = 0, maxOverDx = 0;
-    double massRelative = 0;
+    double maxRhoRelative = 0; // max |rho_a - rho_b| / rho_b
     bool sameIds = true;
 };
 
 template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>& b, double dx) {
     Agreement g;
-    double sum2 = 0, massA = 0, massB = 0;
+    double sum2 = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-        g.sameIds = g.sameIds && a.id[i] == b.id[i];
+        g.sameIds = g.sameIds && a.id[i] == b.id[i] && a.kind[i] == b.kind[i];
         double d2 = 0;
         for (int k = 0; k < D; ++k)
             d2 += (a.x[k][i] - b.x[k][i]) * (a.x[k][i] - b.x[k][i]);
         sum2 += d2;
         g.maxOverDx = std::max(g.maxOverDx, std::sqrt(d2) / dx);
-        massA += a.kind[i] == ParticleKind::fluid ? a.m[i] : 0.0;
-        massB += b.kind[i] == ParticleKind::fluid ? b.m[i] : 0.0;
+        g.maxRhoRelative = std::max(g.maxRhoRelative, std::abs(a.rho[i] - b.rho[i]) / b.rho[i]);
     }
     g.rmsOverDx = a.size() ? std::sqrt(sum2 / double(a.size())) / dx : 0.0;
-    g.massRelative = massB > 0 ? std::abs(massA - massB) / massB : 0.0;
     return g;
 }
 
@@ -61,16 +60,20 @@ void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir,
     ASSERT_FALSE(run.fault);
     if (comm.rank() != 0)
         return;
+    for (const auto& p : run.problems) // a particle lost or duplicated by a migration
+        ADD_FAILURE() << p;
     const ParticleSet<D> serial = runSerial(c, c.settings, steps, EngineChoice::cuda);
     ASSERT_EQ(run.all.size(), serial.size());
     const Agreement g = compare(run.all, serial, c.meta.dx);
     std::cout << "[ " << name << " ] " << comm.size() << " CUDA ranks, " << steps << " steps, "
               << serial.size() << " particles: RMS |dx| / dx = " << g.rmsOverDx
-              << ", max |dx| / dx = " << g.maxOverDx << ", fluid mass difference " << g.massRelative << ", "
+              << ", max |dx| / dx = " << g.maxOverDx << ", max |drho| / rho = " << g.maxRhoRelative << ", "
               << run.migrated << " migrated (the initial distribution included)\n";
-    EXPECT_TRUE(g.sameIds);
+    EXPECT_TRUE(g.sameIds); // the same particles, kinds (and so masses) included
     EXPECT_LT(g.rmsOverDx, 1e-3);
-    EXPECT_EQ(g.massRelative, 0.0);
+    // A stale or missing halo shows at the slab bounds first: no single particle may be far off either.
+    EXPECT_LT(g.maxOverDx, 2e-2);
+    EXPECT_LT(g.maxRhoRelative, 1e-3);
 }
 
 TEST(ParallelCuda, PredictorCorrector500StepsMatchSerialCuda) {
@@ -93,6 +96,32 @@ TEST(ParallelCuda, SymplecticWithAnEmptyRankMatchesSerialCuda) {
     b.cutIds.push_back(SlabBounds::kWholePlane);
     expectDecomposedCudaMatchesSerialCuda<2>(mpiCaseDir(), IntegratorType::symplectic, b, 200,
                                              "cuda symplectic, empty rank");
+}
+
+TEST(ParallelCuda, GrowingTheArraysKeepsTheState) {
+    // No room for the halo at setState: every first refresh after a migration grows the arrays mid-advance,
+    // keeping the owned entries and the start-of-step state (ensureCapacity).
+    const Communicator comm;
+    setenv("SPHFOAM_HALO_ROOM", "0", 1);
+    expectDecomposedCudaMatchesSerialCuda<2>(mpiCaseDir(), IntegratorType::predictorCorrector,
+                                             columnCuts(comm.size()), 200, "cuda, arrays grown");
+    unsetenv("SPHFOAM_HALO_ROOM");
+}
+
+TEST(ParallelCuda, DynamicBoundariesMatchSerialCuda) {
+    // cases/damBreak2D: DBC walls, whose particles' densities evolve and travel in the halo; symplectic,
+    // delta-SPH, Wendland C2. Slabs cut the column (x in [0, a]).
+    const Communicator comm;
+    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
+    const SeededCase<2> c = seedCaseInMemory<2>(dir);
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < c.particles.size(); ++i)
+        if (c.particles.kind[i] == ParticleKind::fluid) {
+            lo = std::min(lo, c.particles.x[0][i]);
+            hi = std::max(hi, c.particles.x[0][i]);
+        }
+    expectDecomposedCudaMatchesSerialCuda<2>(
+        dir, c.settings.integrator, equalWidthSlabs(comm.size(), 0, lo, hi), 300, "cuda DBC damBreak2D");
 }
 
 TEST(ParallelCuda, ThreeDimensionsMatchSerialCuda) {

@@ -12,8 +12,10 @@ namespace sph::cuda {
 
 namespace {
 constexpr int kBlock = 128;
+// At least one block: a rank of -parallel may hold no particle, and a grid of zero blocks is an error (every
+// kernel checks its index against n).
 int blocks(long long n) {
-    return int((n + kBlock - 1) / kBlock);
+    return std::max(1, int((n + kBlock - 1) / kBlock));
 }
 
 template <int D> SphParams<D, float> toFloat(const SphParams<D, double>& p) {
@@ -90,6 +92,7 @@ template <int D> void CudaEngine<D>::release() {
     pinE_ = nullptr;
     pinSlot_ = nullptr;
     outsideCount_ = nullptr;
+    hs_ = HaloScratch{};
     deviceBytes_ = 0;
 }
 
@@ -133,16 +136,18 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     v_.RbOld = leapfrog ? extra + N : nullptr;
     // The cell sort permutes RaOld/RbOld before the first evaluation writes them (leapfrog); zeroing them
     // keeps that gather from reading uninitialised memory (compute-sanitizer initcheck).
-    SPH_CUDA(cudaMemset(extra, 0, N * 32));
+    SPH_CUDA(cudaMemsetAsync(extra, 0, N * 32, stream_)); // stream_ does not wait for the legacy stream
     v_.cellStart = (std::uint32_t*)alloc(C * 4);
     v_.scanTileSum = (std::uint32_t*)alloc(std::max<std::size_t>(tiles, 1) * 4);
     v_.ctrl = (Control*)alloc(sizeof(Control));
     outsideCount_ = (unsigned*)alloc(sizeof(unsigned));
-    SPH_CUDA(cudaMemset(v_.cellStart, 0, C * 4));
+    SPH_CUDA(cudaMemsetAsync(v_.cellStart, 0, C * 4, stream_));
     SPH_CUDA(cudaMallocHost(&pinA_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinB_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinE_, N * 4));
     SPH_CUDA(cudaMallocHost(&pinSlot_, N * 4));
+    if (halo_)
+        allocateHaloScratch();
 }
 
 template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
@@ -162,7 +167,11 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     }
     nOwned_ = int(ps.size());
     // -parallel: room for the halo copies too (a refresh that brings more grows the arrays)
-    const long long room = halo_ ? (long long)ps.size() * 5 / 4 + 4096 : (long long)ps.size();
+    // SPHFOAM_HALO_ROOM=0: no room (the first refresh grows the arrays; for the tests of that path).
+    const char* roomEnv = std::getenv("SPHFOAM_HALO_ROOM");
+    const bool noRoom = roomEnv && std::atoi(roomEnv) == 0;
+    const long long room =
+        halo_ && !noRoom ? (long long)ps.size() * 5 / 4 + 4096 : std::max<long long>(1, (long long)ps.size());
     allocate(int(ps.size()), int(std::min<long long>(room, (1ll << 30) - 1)));
     inSetStateOrder_ = true;
     uploadGhosts(ps);

@@ -50,7 +50,10 @@ template <int D> class CudaEngine final : public Engine<D> {
     // calls of the CPU engine; the halo refresh; growing the arrays while keeping the owned entries.
     AdvanceResult advanceDecomposed(double tTarget, long maxSteps);
     void refreshHalo();
-    void unpackDeviceStateOwned();
+    // The owned entries inside some other rank's band, in owned order, as host particles (the exchange's
+    // input).
+    ParticleSet<D> haloCandidates();
+    void allocateHaloScratch();
     void ensureCapacity(int entries);
     void enqueueStep();
     template <int TPP> void enqueueStepWith();
@@ -66,7 +69,19 @@ template <int D> class CudaEngine final : public Engine<D> {
     int nOwned_ = 0;   // particles given to setState
     int capacity_ = 0; // entries the per-particle arrays have room for
     HaloExchange<D>* halo_ = nullptr;
-    ParticleSet<D> haloSet_;     // -parallel: the owned particles plus the halo of the last refresh
+    // -parallel: device buffers of the halo selection (CudaEngineDecomposed.cu), capacity_ entries each
+    struct HaloScratch {
+        std::uint32_t* index = nullptr;    // 0, 1, ..., the selection's input
+        std::uint8_t* flag = nullptr;      // 1: inside some band
+        std::uint32_t* selected = nullptr; // the flagged indices, in order
+        unsigned* count = nullptr;         // how many
+        float4 *A = nullptr, *B = nullptr; // their state, gathered
+        float* e = nullptr;
+        unsigned* extent = nullptr; // 2: min and max of the slab-axis coordinate, as order-preserving bits
+        HaloBand* bands = nullptr;  // kMaxHaloBands
+        void* temp = nullptr;       // CUB's selection scratch
+        std::size_t tempBytes = 0;
+    } hs_;
     bool inSetStateOrder_ = true; // the owned entries are at [0, nOwned_) in setState order (no sort since)
     int numCells_ = 0;
     std::size_t deviceBytes_ = 0;
