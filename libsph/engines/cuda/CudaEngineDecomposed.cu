@@ -56,12 +56,18 @@ float fromOrderedBits(unsigned u) {
 
 __global__ void kAxisExtent(int n, const float4* A, int axis, unsigned* extent) {
     const int k = blockIdx.x * blockDim.x + threadIdx.x;
-    if (k >= n)
-        return;
-    const float4 a = A[k];
-    const float x = axis == 0 ? a.x : axis == 1 ? a.y : a.z;
-    atomicMin(&extent[0], orderedBits(x));
-    atomicMax(&extent[1], orderedBits(x));
+    unsigned lo = 0xffffffffu, hi = 0u; // identities; threads past n keep them
+    if (k < n) {
+        const float4 a = A[k];
+        lo = hi = orderedBits(axis == 0 ? a.x : axis == 1 ? a.y : a.z);
+    }
+    // a warp's min and max first: one pair of atomics per warp on the two shared addresses, not per particle
+    lo = __reduce_min_sync(0xffffffffu, lo);
+    hi = __reduce_max_sync(0xffffffffu, hi);
+    if ((threadIdx.x & 31) == 0) {
+        atomicMin(&extent[0], lo);
+        atomicMax(&extent[1], hi);
+    }
 }
 
 // The band test of DomainExchange::exchange, in double on the float coordinates widened (as the host sees
