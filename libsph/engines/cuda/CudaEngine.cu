@@ -96,6 +96,15 @@ template <int D> void CudaEngine<D>::release() {
     deviceBytes_ = 0;
 }
 
+// Device memory owned by the engine until release().
+template <int D> void* CudaEngine<D>::deviceAlloc(std::size_t bytes) {
+    void* p = nullptr;
+    SPH_CUDA(cudaMalloc(&p, bytes));
+    allocations_.push_back(p);
+    deviceBytes_ += bytes;
+    return p;
+}
+
 template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     release();
     n_ = n;
@@ -115,13 +124,7 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
                          "card has {:.2f} GiB free of {:.2f} GiB"),
             need / 1073741824.0, capacity, double(need) / double(std::max(capacity, 1)), freeB / 1073741824.0,
             totalB / 1073741824.0));
-    auto alloc = [&](std::size_t bytes) {
-        void* p = nullptr;
-        SPH_CUDA(cudaMalloc(&p, bytes));
-        allocations_.push_back(p);
-        deviceBytes_ += bytes;
-        return p;
-    };
+    auto alloc = [&](std::size_t bytes) { return deviceAlloc(bytes); };
     v_.n = n;
     v_.A = (float4*)alloc(N * 16);
     v_.B = (float4*)alloc(N * 16);
@@ -319,31 +322,6 @@ template <int D, int TPP> struct ForceLaunch {
     }
 };
 
-template <int D> template <int TPP> void CudaEngine<D>::enqueueStepWith() {
-    using F = ForceLaunch<D, TPP>;
-    if (s_.integrator !=
-        IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
-        enqueueMdbc();              // mDBC: the boundary densities before every evaluation of the rates
-        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0);
-        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
-        kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        enqueueMdbc();
-        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 0, 0);
-        kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
-    } else {
-        enqueueMdbc();
-        F::run(n_, stream_, v_, v_.RaOld, v_.RbOld, 1, 1); // only on the first step
-        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
-        kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        enqueueMdbc();
-        F::run(n_, stream_, v_, v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
-        kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
-    }
-    SPH_CUDA_LAUNCH("step kernels");
-}
-
 template <int D>
 void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid) {
     switch (threadsPerParticle_) {
@@ -367,23 +345,27 @@ void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfR
 }
 
 template <int D> void CudaEngine<D>::enqueueStep() {
-    switch (threadsPerParticle_) {
-    case 1:
-        enqueueStepWith<1>();
-        break;
-    case 4:
-        enqueueStepWith<4>();
-        break;
-    case 8:
-        enqueueStepWith<8>();
-        break;
-    case 16:
-        enqueueStepWith<16>();
-        break;
-    default:
-        enqueueStepWith<32>();
-        break;
+    if (s_.integrator !=
+        IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
+        enqueueMdbc();              // mDBC: the boundary densities before every evaluation of the rates
+        enqueueForce(v_.Ra, v_.Rb, 1, 0);
+        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
+        kPredictPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        enqueueMdbc();
+        enqueueForce(v_.Ra, v_.Rb, 0, 0);
+        kCorrectPC<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
+    } else {
+        enqueueMdbc();
+        enqueueForce(v_.RaOld, v_.RbOld, 1, 1); // only on the first step
+        kComputeDt<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
+        kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        enqueueMdbc();
+        enqueueForce(v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
+        kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
     }
+    SPH_CUDA_LAUNCH("step kernels");
 }
 
 template <int D> void CudaEngine<D>::buildGraph() {

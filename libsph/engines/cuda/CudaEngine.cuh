@@ -43,6 +43,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     void release();
     // n entries in use, room for capacity (>= n: -parallel keeps room for the halo behind the owned ones).
     void allocate(int n, int capacity);
+    void* deviceAlloc(std::size_t bytes); // device memory freed by release()
     void enqueueSort();
     void enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid);
     void faultResult(const Control& c, AdvanceResult& res) const;
@@ -56,7 +57,6 @@ template <int D> class CudaEngine final : public Engine<D> {
     void allocateHaloScratch();
     void ensureCapacity(int entries);
     void enqueueStep();
-    template <int TPP> void enqueueStepWith();
     void buildGraph();
     // mDBC (CudaMdbc.cu): the ghost nodes of ps's boundary particles to the device; the density kernel.
     void uploadGhosts(const ParticleSet<D>& ps);

@@ -184,13 +184,7 @@ template <int D> void CudaEngine<D>::ensureCapacity(int entries) {
 
 template <int D> void CudaEngine<D>::allocateHaloScratch() {
     const std::size_t N = std::size_t(std::max(capacity_, 1));
-    auto alloc = [&](std::size_t bytes) {
-        void* p = nullptr;
-        SPH_CUDA(cudaMalloc(&p, bytes));
-        allocations_.push_back(p);
-        deviceBytes_ += bytes;
-        return p;
-    };
+    auto alloc = [&](std::size_t bytes) { return deviceAlloc(bytes); };
     hs_.index = (std::uint32_t*)alloc(N * 4);
     hs_.flag = (std::uint8_t*)alloc(N);
     hs_.selected = (std::uint32_t*)alloc(N * 4);
