@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize racecheck mpi queue seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests sanitize racecheck mpi regcap seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -17,6 +17,8 @@ if has build; then
   cmake --build $B -j16 --target sph sphFoam sphSeed sphBenchmark sphGpuTests > "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; exit 1; }
   if has mpi; then cmake --build $B -j16 --target sphMpiTests >> "$OUTDIR/build.log" 2>&1 || { grep -E "error" "$OUTDIR/build.log" | head -30; }; fi
   echo "sm_90 check:"; cuobjdump --list-elf $B/libsph/libsph.so | head -3; cuobjdump --list-ptx $B/libsph/libsph.so | head -2
+  # registers and spills of the one-thread force kernels (the scheme variants, capped and not)
+  cuobjdump --dump-resource-usage $B/libsph/libsph.so 2>/dev/null | grep -A1 "kForceThread" | grep -oE "Function [^ ]+|REG:[0-9]+|STACK:[0-9]+|LOCAL:[0-9]+" | paste - - - - | c++filt | sed -E 's/sph::cuda::|sph::|Function //g' | head -24
 fi
 if has tests; then
   log tests
@@ -118,14 +120,14 @@ if has forceab; then
     echo "3D R=$r MINB=$mb: $(SPHFOAM_CELLS_PER_REACH=$r SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done; done 2>&1 | tee "$OUTDIR/forceab.log"
 fi
-if has queue; then
-  log queue
-  # The one-thread force kernel with and without the hit queue (SPHFOAM_FORCE_QUEUE, bench/NOTES.md v11), at
-  # the target sizes of issue 3.
-  for qq in 0 1 0 1; do
-    echo "2D queue=$qq: $(SPHFOAM_FORCE_QUEUE=$qq $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-    echo "3D queue=$qq: $(SPHFOAM_FORCE_QUEUE=$qq $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-  done 2>&1 | tee "$OUTDIR/queue.log"
+if has regcap; then
+  log regcap
+  # The one-thread force kernel uncapped (71 registers in 3D, 7 blocks per SM) and capped at 64 registers
+  # (SPHFOAM_FORCE_MINBLOCKS=8: 8 blocks), at the target sizes of issue 3 (bench/NOTES.md v12).
+  for mb in 1 8 1 8; do
+    echo "2D minblocks=$mb: $(SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D minblocks=$mb: $(SPHFOAM_FORCE_MINBLOCKS=$mb $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/regcap.log"
 fi
 if has cells; then
   log cells

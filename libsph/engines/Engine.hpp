@@ -83,6 +83,9 @@ template <int D> class HaloExchange {
     virtual ParticleSet<D> exchangeAgain(const ParticleSet<D>& candidates) = 0;
     virtual double globalMinDeltaT(double dt) = 0; // s, min over ranks; NaN when any rank's is NaN
     virtual bool anyRank(bool local) = 0;          // whether local is true on any rank
+    // anyRank for each of the low kAnyRankBits bits of localFlags, in one collective (the step loop's votes)
+    static constexpr int kAnyRankBits = 8;
+    virtual unsigned anyRankEach(unsigned localFlags) = 0;
 };
 // AdvanceResult::faultMessage on the ranks that stopped for another rank's fault.
 inline constexpr const char* kFaultOnAnotherRank = "numerical fault on another rank";

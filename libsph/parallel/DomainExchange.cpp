@@ -102,6 +102,18 @@ template <int D> bool DomainExchange<D>::anyRank(bool local) {
     return comm_.max(local ? 1.0 : 0.0) > 0;
 }
 
+template <int D> unsigned DomainExchange<D>::anyRankEach(unsigned localFlags) {
+    constexpr int n = HaloExchange<D>::kAnyRankBits;
+    double v[n]; // -1 where the flag is set: the min over ranks is -1 where any rank set it
+    for (int k = 0; k < n; ++k)
+        v[k] = (localFlags >> k) & 1u ? -1.0 : 0.0;
+    comm_.minInPlace(v, n);
+    unsigned any = 0;
+    for (int k = 0; k < n; ++k)
+        any |= v[k] < 0 ? 1u << k : 0u;
+    return any;
+}
+
 template <int D> std::size_t DomainExchange<D>::migrate(ParticleSet<D>& ps, CarriedState<D>* carried) {
     const int me = comm_.rank(), ranks = comm_.size();
     const bool withCarried = comm_.max(carried && !carried->empty() ? 1.0 : 0.0) > 0;

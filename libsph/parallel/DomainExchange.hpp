@@ -27,6 +27,7 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
     ParticleSet<D> exchangeAgain(const ParticleSet<D>& candidates) override;
     double globalMinDeltaT(double dt) override;
     bool anyRank(bool local) override;
+    unsigned anyRankEach(unsigned localFlags) override;
 
     std::size_t owned() const { return owned_; }
     // ps (owned particles only) becomes this rank's owned set: call after setting ps outside the engine.

@@ -39,14 +39,17 @@ template <class T> SPH_HD T taitDensity(const TaitParams<T>& e, T p) {
 }
 
 // (1 + u)^(1/gamma) - 1 = rho(P + u (B + P)) / rho(P) - 1: the relative density change of a pressure step,
-// u = dP / (B + P) (the inverse Tait equation above). For |u| < 1e-2, the binomial series to u^6 in Horner
-// form: the first term left out, C(1/gamma, 7) u^7, is below 2e-16 there (gamma >= 1); pow beyond, with u >=
-// -1 (where 1 + P/B reaches 0).
+// u = dP / (B + P) (the inverse Tait equation above). For |u| < 1e-2, the binomial series in Horner form, to
+// u^6 in double and to u^3 in float: the first term left out, |C(1/gamma, 7) u^7| < 2e-16 and |C(1/gamma, 4)
+// u^4| < 4e-10 there (gamma >= 1), each below its type's rounding (1.1e-16, 6e-8), so float loses nothing by
+// the shorter sum and the GPU pair loop saves three multiply-adds per pair. pow beyond, with u >= -1 (where
+// 1 + P/B reaches 0).
 template <class T> SPH_HD T taitDensityRatioMinusOne(const TaitParams<T>& e, T u) {
     const T a = T(1) / e.gamma;
+    constexpr int kTerms = sizeof(T) >= 8 ? 6 : 3;
     if (u > T(-1e-2) && u < T(1e-2)) {
         T s = T(0); // (1 + u)^a - 1 = a u (1 + (a - 1)/2 u (1 + (a - 2)/3 u (1 + ...)))
-        for (int k = 6; k >= 1; --k)
+        for (int k = kTerms; k >= 1; --k)
             s = (a - T(k - 1)) / T(k) * u * (T(1) + s);
         return s;
     }

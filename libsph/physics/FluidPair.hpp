@@ -48,25 +48,38 @@ template <int D, class T> struct ParticleRates {
 };
 
 // The per-particle quantities the pair loop reads for i and for j. The pressure enters only as P/rho^2, so
-// that is what is carried (the GPU stores it beside the velocity); sound speeds are needed only by the
-// viscosity of approaching pairs and are computed there.
+// that is what is carried (the GPU stores it beside the velocity). The sound speed c (artificial viscosity)
+// and 1 / (B + P) (Fourtakas diffusion) depend on one particle only: they are computed once per particle, not
+// once per pair (for j on the GPU they are formed from the loaded row, and only the terms a pair uses
+// survive).
 template <int D, class T> struct FluidState {
     Vec<D, T> x;
     Vec<D, T> v;
     T rho;
     T pOverRho2; // P / rho^2
     T m;
+    T c;         // Tait sound speed at rho
+    T invBPlusP; // 1 / (B + P)
 };
 
 template <class T> SPH_HD T pressureOverRho2(const TaitParams<T>& eos, T rho) {
     return taitPressure(eos, rho) / (rho * rho);
 }
 
+// A particle's pair-loop state from its density and its P/rho^2 as carried (the GPU rows).
+template <int D, class T>
+SPH_HD FluidState<D, T> fluidStateFromRow(const SphParams<D, T>& prm, const Vec<D, T>& x, const Vec<D, T>& v,
+                                          T rho, T pOverRho2, T m) {
+    return {
+        x, v, rho, pOverRho2, m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + pOverRho2 * rho * rho)};
+}
+
 // Derived quantities that depend on one particle only, computed once per particle before the pair loop.
 template <int D, class T>
 SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, T>& x, const Vec<D, T>& v,
                                        T rho, T m) {
-    return {x, v, rho, pressureOverRho2(prm.eos, rho), m};
+    const T p = taitPressure(prm.eos, rho);
+    return {x, v, rho, p / (rho * rho), m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + p)};
 }
 
 // The density-diffusion rate that j adds to i. With grad_i W_ij = F r_ij, (r_ji . grad_i W_ij) / |r_ij|^2 =
@@ -86,8 +99,8 @@ SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>
                               const FluidState<D, T>& b, const Vec<D, T>& rij, T F) {
     T drho;
     if (Scheme::densityDiffusion(prm) == DensityDiffusionType::fourtakas2019) {
-        const T dp = -prm.eos.rho0 * dot(prm.g, rij);                // rho0 g . r_ji
-        const T u = dp / (prm.eos.B + taitPressure(prm.eos, a.rho)); // B + P_i > 0 for rho_i > 0
+        const T dp = -prm.eos.rho0 * dot(prm.g, rij); // rho0 g . r_ji
+        const T u = dp * a.invBPlusP;                 // B + P_i > 0 for rho_i > 0
         drho = (b.rho - a.rho) - a.rho * taitDensityRatioMinusOne(prm.eos, u);
     } else {
         drho = b.rho - a.rho;
@@ -113,7 +126,7 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
     if (vr < T(0)) {
         T mu = prm.kernel.h * vr / (r2 + prm.eta2);
         if (!laminar) {
-            T cij = T(0.5) * (taitSoundSpeed(prm.eos, a.rho) + taitSoundSpeed(prm.eos, b.rho));
+            T cij = T(0.5) * (a.c + b.c);
             pi = (-prm.alpha * cij * mu + prm.beta * mu * mu) * invRhoij;
         }
         T amu = -mu;
@@ -125,7 +138,7 @@ SPH_HD void accumulateFluidPair(const SphParams<D, T>& prm, const FluidState<D, 
     out.dvdt -= (mF * pterm) * rij;
     out.drhodt += mF * vr;
     out.dedt += T(0.5) * mF * pterm * vr;
-    if (fluidFluid)
+    if (fluidFluid && prm.xsphEps != T(0)) // skipped, not multiplied by 0: the GPU then never forms W
         out.xsph -= (prm.xsphEps * b.m * kv.W * invRhoij) * vij; // v_ji = -v_ij
     if (laminar) {
         // r_ij . grad_i W_ij = F r^2; 4 / (rho_i + rho_j) = 2 invRhoij

@@ -13,7 +13,6 @@ using namespace sph;
 
 namespace {
 
-// Sets an environment variable for the lifetime of the object (the engine reads it at construction).
 // Sets an environment variable for the lifetime of the object and then restores it (the engine reads it at
 // construction).
 class ScopedEnv {
@@ -39,8 +38,8 @@ class ScopedEnv {
 // "1": the one-thread force kernel of large cases.
 template <int D>
 test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R, const char* tpp,
-                       const char* queue = "0") {
-    ScopedEnv q("SPHFOAM_FORCE_QUEUE", queue);
+                       const char* minBlocks = "1") {
+    ScopedEnv q("SPHFOAM_FORCE_MINBLOCKS", minBlocks);
     ScopedEnv r("SPHFOAM_CELLS_PER_REACH", R);
     ScopedEnv f("SPHFOAM_FULL_STENCIL", full ? "1" : "0");
     ScopedEnv t("SPHFOAM_TPP", tpp);
@@ -88,15 +87,16 @@ TEST(CudaStencil, ClippedRowsEqualTheFullStencilMdbc) {
     expectIdentical(run<3>(c, 60, false, "3", "1"), run<3>(c, 60, true, "3", "1"));
 }
 
-// The hit queue of the one-thread kernel (SPHFOAM_FORCE_QUEUE=1) runs the same pairs in the same order as the
-// direct traversal: bit-identical states, for the new cases' scheme (Wendland C2, DBC, delta-SPH) in 2D and
+// The register cap of the one-thread kernel (SPHFOAM_FORCE_MINBLOCKS=8: 64 registers for the benchmark's and
+// the new cases' schemes, bench/NOTES.md v12) changes only where values live, not the arithmetic:
+// bit-identical states for the new cases' scheme (Wendland C2, DBC, delta-SPH) in 2D and the benchmark's in
 // 3D.
-TEST(CudaStencil, HitQueueEqualsDirectPairs) {
+TEST(CudaStencil, RegisterCapEqualsTheUncappedKernel) {
     SPH_REQUIRE_GPU();
     auto c2 = test::loadCase<2>(test::sourceDir() / "cases/damBreak2D");
-    expectIdentical(run<2>(c2, 200, false, "3", "1", "1"), run<2>(c2, 200, false, "3", "1", "0"));
+    expectIdentical(run<2>(c2, 200, false, "3", "1", "8"), run<2>(c2, 200, false, "3", "1", "1"));
     auto c3 = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
     c3.settings.params.densityDiffusion = DensityDiffusionType::fourtakas2019; // the benchmark's scheme
     c3.settings.params.delta = 0.1;
-    expectIdentical(run<3>(c3, 100, false, "3", "1", "1"), run<3>(c3, 100, false, "3", "1", "0"));
+    expectIdentical(run<3>(c3, 100, false, "3", "1", "8"), run<3>(c3, 100, false, "3", "1", "1"));
 }

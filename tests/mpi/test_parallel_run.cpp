@@ -224,6 +224,22 @@ TEST(ParallelHalo, ExchangeAgainBringsTheSameParticlesWithNewValues) {
                   << " with a margin of radius/2, all brought again with their new values\n";
 }
 
+// The step loop's combined vote (a fault, a re-sort): each bit is set where any rank set it, and only there.
+TEST(ParallelHalo, AnyRankEachVotesEveryBitApart) {
+    const Communicator comm;
+    const SlabBounds bounds = equalWidthSlabs(comm.size(), 0, 0.0, 1.0);
+    DomainExchange<2> ex(comm, bounds, 0.1);
+    const int n = HaloExchange<2>::kAnyRankBits;
+    const unsigned mine = 1u << (comm.rank() % n); // each rank its own bit
+    unsigned expected = 0;
+    for (int r = 0; r < comm.size(); ++r)
+        expected |= 1u << (r % n);
+    EXPECT_EQ(ex.anyRankEach(mine), expected);
+    EXPECT_EQ(ex.anyRankEach(0u), 0u);
+    const unsigned last = comm.rank() == comm.size() - 1 ? 1u << (n - 1) : 0u; // one rank, the top bit
+    EXPECT_EQ(ex.anyRankEach(last), 1u << (n - 1));
+}
+
 TEST(ParallelBalanced, MovesBoundsAndKeepsFluidCountsWithin10Percent) {
     const Communicator comm;
     SeededCase<2> c = seedCaseInMemory<2>(mpiCaseDir());

@@ -115,4 +115,10 @@ TEST(EquationOfState, DensityRatioOfAPressureStep) {
         const double exact = std::pow(1.0 + double(u), 1.0 / 7.0) - 1.0;
         EXPECT_NEAR(taitDensityRatioMinusOne(ef, u), exact, 1e-7 * std::abs(exact)) << u;
     }
+    // the float sum stops at u^3: at the series' edge the term left out, C(1/7, 4) u^4 ~ 2.6e-10, is what
+    // (1 + u)^(1/gamma) loses, far below float's 6e-8 on that ratio (a wrong order or sign would show here)
+    for (float u : {9.9e-3f, -9.9e-3f, 5e-3f}) {
+        const double exact = std::pow(1.0 + double(u), 1.0 / 7.0) - 1.0;
+        EXPECT_NEAR(taitDensityRatioMinusOne(ef, u), exact, 5e-10) << u;
+    }
 }

@@ -194,7 +194,9 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     inSetStateOrder_ = true;
     fullRefreshDue_ = true;
     uploadGhosts(ps);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
+    const long long nSet = (long long)ps.size();
+#pragma omp parallel for schedule(static) // each i its own rows (every migration of a -parallel GPU rank)
+    for (long long i = 0; i < nSet; ++i) {
         float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
@@ -285,15 +287,13 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
-// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS = 10 or 12 blocks of 128 per SM;
-// default: none), for the benchmarks.
-int forceMinBlocks() {
-    static const int minBlocks = [] {
-        const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
-        int b = env ? std::atoi(env) : 1;
-        return b == 10 || b == 12 ? b : 1;
-    }();
-    return minBlocks;
+// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS blocks of 128 per SM; default: none),
+// for the benchmarks: 8 (64 registers) for the benchmark's and the new cases' schemes (bench/NOTES.md v12);
+// 10 or 12 for the generic kernel (v6).
+int forceMinBlocks() { // read at each launch (graph capture): a test switches it between two engines
+    const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
+    const int b = env ? std::atoi(env) : 1;
+    return b == 8 || b == 10 || b == 12 ? b : 1;
 }
 
 // SPHFOAM_FORCE_GENERIC=1: always the generic force kernel (the A/B test of the compile-time variants).
@@ -305,13 +305,6 @@ bool forceGenericOnly() {
     return generic;
 }
 
-// SPHFOAM_FORCE_QUEUE=1: the one-thread kernel tests the candidates first and runs the pairs of the hits
-// afterwards (kForceThread's Queue; the A/B test, for the new cases' and the benchmark's schemes).
-bool forceQueue() { // read at every launch (graph capture): a test switches it between two engines
-    const char* env = std::getenv("SPHFOAM_FORCE_QUEUE");
-    return env && std::atoi(env) == 1;
-}
-
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
     static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce,
@@ -319,35 +312,26 @@ template <int D, int TPP> struct ForceLaunch {
         if constexpr (TPP == 1) {
             const auto& p = v.prm;
             const bool generic = forceGenericOnly();
-            switch (forceMinBlocks()) {
-            case 10:
+            const int minBlocks = forceMinBlocks();
+            if (minBlocks == 10)
                 kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                break;
-            case 12:
+            else if (minBlocks == 12)
                 kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                break;
-            default:
-                // room for every neighbour of a particle in the usual cases (~22 in 2D, ~155 in 3D)
-                constexpr int kQueue = D == 2 ? 48 : 224;
-                if (!generic && forceQueue() && BenchScheme::matches(p))
-                    kForceThread<D, 1, BenchScheme, kQueue>
-                        <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && forceQueue() && DbcScheme::matches(p))
-                    kForceThread<D, 1, DbcScheme, kQueue>
-                        <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && BenchScheme::matches(p))
-                    kForceThread<D, 1, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && BenchNoDiffusionScheme::matches(p))
-                    kForceThread<D, 1, BenchNoDiffusionScheme>
-                        <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && DbcScheme::matches(p))
-                    kForceThread<D, 1, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && SeedScheme::matches(p))
-                    kForceThread<D, 1, SeedScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else
-                    kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                break;
-            }
+            else if (!generic && minBlocks == 8 && BenchScheme::matches(p))
+                kForceThread<D, 8, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else if (!generic && minBlocks == 8 && DbcScheme::matches(p))
+                kForceThread<D, 8, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else if (!generic && BenchScheme::matches(p))
+                kForceThread<D, 1, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else if (!generic && BenchNoDiffusionScheme::matches(p))
+                kForceThread<D, 1, BenchNoDiffusionScheme>
+                    <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else if (!generic && DbcScheme::matches(p))
+                kForceThread<D, 1, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else if (!generic && SeedScheme::matches(p))
+                kForceThread<D, 1, SeedScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+            else
+                kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
         } else
             kForce<D, TPP><<<blocks((long long)n * TPP), kForceBlock, 0, s>>>(v, a, b, reduce, onlyIf);
     }

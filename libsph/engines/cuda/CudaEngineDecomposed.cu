@@ -113,17 +113,21 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
         kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
         SPH_CUDA_LAUNCH("corrector");
         c = readControl();
+        // One vote per step for both: a fault anywhere (every rank stops at the same step), and some rank
+        // having used up its skin (every rank makes a new halo list and sorts before its next evaluation; a
+        // rank that did not keeps its needSort clear until then, its kernels run on).
         const bool ok = !c.fault;
-        if (halo_->anyRank(!ok) && ok) { // every rank stops at the same step
+        constexpr unsigned kFaultVote = 1u, kSortVote = 2u;
+        const unsigned votes =
+            halo_->anyRankEach((ok ? 0u : kFaultVote) | (c.needSort != 0 ? kSortVote : 0u));
+        if ((votes & kFaultVote) && ok) {
             res.fault = true;
             res.faultMessage = kFaultOnAnotherRank;
             break;
         }
         if (!ok)
             break;
-        // Some rank used up its skin: every rank makes a new halo list and sorts before its next evaluation
-        // (a rank that did not keeps its needSort clear until then; its kernels run on).
-        if (halo_->anyRank(c.needSort != 0))
+        if (votes & kSortVote)
             fullRefreshDue_ = true;
         first = false;
     }

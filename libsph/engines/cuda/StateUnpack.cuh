@@ -18,8 +18,12 @@ struct PinnedState {
 };
 
 // Scatters h into ps (already sized, with masses, kinds and ids): positions, velocities, densities, energies.
+// The slots are distinct, so the threads write distinct particles (a migration in -parallel unpacks every
+// particle of the rank: a million on a GPU rank).
 template <int D> void unpackDeviceState(const PinnedState& h, ParticleSet<D>& ps) {
-    for (std::size_t k = 0; k < h.n; ++k) {
+    const long long n = (long long)h.n;
+#pragma omp parallel for schedule(static)
+    for (long long k = 0; k < n; ++k) {
         if (h.slot[k] & kHaloBit)
             continue; // another rank's particle (-parallel)
         const std::size_t i = h.slot[k] & kSlotIndexMask;

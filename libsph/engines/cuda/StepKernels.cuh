@@ -36,16 +36,10 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
 
 // One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
 // below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue
-// traffic. MinBlocks > 1 caps the registers so that MinBlocks blocks of 128 threads fit on an SM (occupancy
-// against spills; measured in bench/NOTES.md, v6). Scheme (ForceVariants.cuh) fixes the options of a common
-// scheme at compile time.
-//
-// Queue > 0 (SPHFOAM_FORCE_QUEUE=1, an experiment): the candidates are first only tested, and the hits kept
-// in a per-thread queue of Queue entries (local memory), whose pairs run after the traversal. Without it a
-// warp runs the pair branch for every candidate that some lane hits, i.e. for nearly every candidate (hits
-// are ~40 % of the candidates in 3D); with it, about max over the lanes of their neighbour counts. The price
-// is the queue's local-memory traffic (4 B written and read per neighbour). A full queue is emptied early.
-template <int D, int MinBlocks = 1, class Scheme = AnyScheme, int Queue = 0>
+// traffic (a per-thread hit queue in local memory, v11, was slower still). MinBlocks > 1 caps the registers
+// so that MinBlocks blocks of 128 threads fit on an SM (occupancy against spills; bench/NOTES.md, v6 and
+// v12). Scheme (ForceVariants.cuh) fixes the options of a common scheme at compile time.
+template <int D, int MinBlocks = 1, class Scheme = AnyScheme>
 __global__ void __launch_bounds__(128, MinBlocks)
     kForceThread(DeviceView<D> v, float4* Ra, float4* Rb, int reduceDt, int onlyIfRatesInvalid) {
     const Control* ctrl = v.ctrl;
@@ -60,48 +54,29 @@ __global__ void __launch_bounds__(128, MinBlocks)
     // Halo copies get none: their owner integrates them.
     if (!(iSlot & kHaloBit) && (!iBoundary || Scheme::boundary(prm) == BoundaryType::dynamic)) {
         const float4 a = v.A[i], b = v.B[i];
-        FluidState<D, float> si{xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
+        const FluidState<D, float> si = fluidStateFromRow<D, float>(prm, xyz<D>(a), xyz<D>(b), a.w, b.w,
+                                                                    iBoundary ? v.massBoundary : v.massFluid);
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
-        auto pair = [&](std::uint32_t j, const float4& aj) {
-            const float4 bj = __ldg(&v.B[j]);
-            const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
-            FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w,
-                                    boundary ? v.massBoundary : v.massFluid};
-            if (iBoundary)
-                accumulateBoundaryDensity<D, float, Scheme>(prm, si, sj, boundary, r);
-            else
-                accumulateNeighbour<D, float, Scheme>(prm, si, sj, boundary, r);
-        };
-        if constexpr (Queue == 0) {
-            forEachCandidate<D>(v, si.x, [&](std::uint32_t j) {
-                const float4 aj = __ldg(&v.A[j]);
-                if (norm2(si.x - xyz<D>(aj)) < reach2)
-                    pair(j, aj);
-            });
-        } else {
-            std::uint32_t queue[Queue];
-            int count = 0;
-            auto drain = [&] { // the pairs in candidate order: the same sums as without the queue
-                for (int k = 0; k < count; ++k)
-                    pair(queue[k], __ldg(&v.A[queue[k]]));
-                count = 0;
-            };
-            forEachCandidate<D>(v, si.x, [&](std::uint32_t j) {
-                if (norm2(si.x - xyz<D>(__ldg(&v.A[j]))) < reach2) {
-                    queue[count++] = j;
-                    if (count == Queue)
-                        drain();
-                }
-            });
-            drain();
-        }
+        forEachCandidate<D>(v, si.x, [&](std::uint32_t j) {
+            const float4 aj = __ldg(&v.A[j]);
+            if (norm2(si.x - xyz<D>(aj)) < reach2) {
+                const float4 bj = __ldg(&v.B[j]);
+                const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
+                const FluidState<D, float> sj = fluidStateFromRow<D, float>(
+                    prm, xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid);
+                if (iBoundary)
+                    accumulateBoundaryDensity<D, float, Scheme>(prm, si, sj, boundary, r);
+                else
+                    accumulateNeighbour<D, float, Scheme>(prm, si, sj, boundary, r);
+            }
+        });
         if (!iBoundary)
             finishRates(prm, r);
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
         if (!iBoundary)
-            dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+            dtLocal = particleStableDt(prm, si.c, r.dvdt, r.maxMu);
     }
     if (!reduceDt)
         return;
@@ -140,13 +115,14 @@ __global__ void __launch_bounds__(kForceBlock)
     FluidState<D, float> si;
     if (active) {
         const float4 a = v.A[i], b = v.B[i];
-        si = {xyz<D>(a), xyz<D>(b), a.w, b.w, iBoundary ? v.massBoundary : v.massFluid};
+        si = fluidStateFromRow<D, float>(prm, xyz<D>(a), xyz<D>(b), a.w, b.w,
+                                         iBoundary ? v.massBoundary : v.massFluid);
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
         auto pair = [&](std::uint32_t j) {
             const float4 aj = v.A[j], bj = v.B[j];
             const bool boundary = v.slot[j] & kBoundaryBit;
-            FluidState<D, float> sj{xyz<D>(aj), xyz<D>(bj), aj.w, bj.w,
-                                    boundary ? v.massBoundary : v.massFluid};
+            const FluidState<D, float> sj = fluidStateFromRow<D, float>(
+                prm, xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid);
             if (iBoundary)
                 accumulateBoundaryDensity(prm, si, sj, boundary, r);
             else
@@ -194,7 +170,7 @@ __global__ void __launch_bounds__(kForceBlock)
         Ra[i] = pack<D>(r.dvdt, r.drhodt);
         Rb[i] = pack<D>(r.xsph, r.dedt);
         if (!iBoundary)
-            dtLocal = particleStableDt(prm, taitSoundSpeed(prm.eos, si.rho), r.dvdt, r.maxMu);
+            dtLocal = particleStableDt(prm, si.c, r.dvdt, r.maxMu);
     }
     if (!reduceDt)
         return;
