@@ -51,7 +51,7 @@ if has racecheck; then
     echo "racecheck TPP=$tpp rc=$rc : $(grep -E 'RACECHECK SUMMARY' "$OUTDIR/racecheck-tpp$tpp.log" | tail -1) $(grep -cE 'OK \]' "$OUTDIR/racecheck-tpp$tpp.log") ok"
     ((rc == 0)) || grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/racecheck-tpp$tpp.log" | tail -8
   done
-  timeout 300 compute-sanitizer --tool racecheck --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaRestart.PredictorCorrectorAgreesWithinFloatRoundOff' > "$OUTDIR/racecheck-restart.log" 2>&1
+  timeout ${RACECHECK_RESTART_S:-300} compute-sanitizer --tool racecheck --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaRestart.PredictorCorrectorAgreesWithinFloatRoundOff' > "$OUTDIR/racecheck-restart.log" 2>&1
   rc=$?
   echo "racecheck restart (default TPP) rc=$rc; free memory after: $(free -g | awk '/Mem/{print $7}') GiB"
   grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/racecheck-restart.log" | tail -8

@@ -278,6 +278,19 @@ template <int D> ParticleSet<D> CudaEngine<D>::candidatesFromPinned(std::size_t 
     return c;
 }
 
+template <int D> void CudaEngine<D>::packHaloRows(const ParticleSet<D>& halo, std::size_t first) {
+    for (std::size_t h = 0; h < halo.size(); ++h) {
+        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+        for (int d = 0; d < D; ++d) {
+            x[d] = float(halo.x[d][h]);
+            u[d] = float(halo.v[d][h]);
+        }
+        pinA_[first + h] = make_float4(x[0], x[1], x[2], float(halo.rho[h]));
+        pinB_[first + h] = make_float4(u[0], u[1], u[2], 0.f);
+        pinE_[first + h] = float(halo.e[h]);
+    }
+}
+
 // Between two full refreshes: the current values of the halo candidates down, exchangeAgain, the halo's up
 // to its sorted entries. Collective.
 template <int D> void CudaEngine<D>::refreshHaloValues() {
@@ -296,16 +309,7 @@ template <int D> void CudaEngine<D>::refreshHaloValues() {
     if (H != haloSize_)
         throw Error(fmt::format(fmt::runtime("internal: the halo changed size between refreshes ({} to {})"),
                                 haloSize_, H));
-    for (std::size_t h = 0; h < H; ++h) {
-        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
-        for (int d = 0; d < D; ++d) {
-            x[d] = float(halo.x[d][h]);
-            u[d] = float(halo.v[d][h]);
-        }
-        pinA_[h] = make_float4(x[0], x[1], x[2], float(halo.rho[h]));
-        pinB_[h] = make_float4(u[0], u[1], u[2], 0.f); // P/rho^2: kScatterHalo
-        pinE_[h] = float(halo.e[h]);
-    }
+    packHaloRows(halo, 0); // P/rho^2: kScatterHalo
     if (H) {
         SPH_CUDA(cudaMemcpyAsync(hs_.A, pinA_, H * 16, cudaMemcpyHostToDevice, stream_));
         SPH_CUDA(cudaMemcpyAsync(hs_.B, pinB_, H * 16, cudaMemcpyHostToDevice, stream_));
@@ -364,17 +368,9 @@ template <int D> void CudaEngine<D>::refreshHalo() {
         else if (std::abs(m - halo.m[h]) > 1e-6 * std::abs(halo.m[h]))
             throw Error("the CUDA engine needs one mass per particle kind; halo particle " +
                         std::to_string(halo.id[h]) + " differs");
-        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
-        for (int d = 0; d < D; ++d) {
-            x[d] = float(halo.x[d][h]);
-            u[d] = float(halo.v[d][h]);
-        }
-        const float rho = float(halo.rho[h]);
-        pinA_[k] = make_float4(x[0], x[1], x[2], rho);
-        pinB_[k] = make_float4(u[0], u[1], u[2], 0.f); // P/rho^2: kHaloPressure
-        pinE_[k] = float(halo.e[h]);
         pinSlot_[k] = std::uint32_t(k) | kHaloBit | (boundary ? kBoundaryBit : 0u);
     }
+    packHaloRows(halo, No); // P/rho^2: kHaloPressure
     if (H) {
         SPH_CUDA(cudaMemcpyAsync(v_.A + No, pinA_ + No, H * 16, cudaMemcpyHostToDevice, stream_));
         SPH_CUDA(cudaMemcpyAsync(v_.B + No, pinB_ + No, H * 16, cudaMemcpyHostToDevice, stream_));
@@ -402,12 +398,14 @@ template void CudaEngine<2>::ensureCapacity(int);
 template void CudaEngine<2>::allocateHaloScratch();
 template ParticleSet<2> CudaEngine<2>::haloCandidates();
 template ParticleSet<2> CudaEngine<2>::candidatesFromPinned(std::size_t);
+template void CudaEngine<2>::packHaloRows(const ParticleSet<2>&, std::size_t);
 template void CudaEngine<2>::refreshHaloValues();
 template void CudaEngine<2>::refreshHalo();
 template void CudaEngine<3>::ensureCapacity(int);
 template void CudaEngine<3>::allocateHaloScratch();
 template ParticleSet<3> CudaEngine<3>::haloCandidates();
 template ParticleSet<3> CudaEngine<3>::candidatesFromPinned(std::size_t);
+template void CudaEngine<3>::packHaloRows(const ParticleSet<3>&, std::size_t);
 template void CudaEngine<3>::refreshHaloValues();
 template void CudaEngine<3>::refreshHalo();
 
