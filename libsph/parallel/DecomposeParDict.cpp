@@ -26,6 +26,7 @@ DecomposeParDict readDecomposeParDict(const std::filesystem::path& caseDir, int 
     p.axis = d.choice("axis", 0, {{"x", 0}, {"y", 1}, {"z", 2}});
     if (p.axis >= dimension)
         throw d.error("axis", fmt::format("is z but the case is {}D (use x or y)", dimension));
+    p.migrationIntervalGiven = d.has("migrationInterval");
     p.migrationInterval = d.integer("migrationInterval", p.migrationInterval, Range::closed(1, 1e9));
     // balancedCoeffs belongs to method balanced only: left unread otherwise, finish() reports it "not used
     // here".

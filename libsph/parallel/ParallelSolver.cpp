@@ -181,6 +181,8 @@ template <int D> class ParallelTimeLoop {
             if (cuda && comm_.rank() == 0)
                 note += "engine cuda: one GPU per rank (rank 0: " + device + ")\n";
             engine_ = makeEngine<D>(cuda ? EngineChoice::cuda : EngineChoice::cpu, settings_, note);
+            if (cuda && !decomp_.migrationIntervalGiven)
+                decomp_.migrationInterval = kGpuMigrationInterval;
         });
     }
 
@@ -294,7 +296,8 @@ template <int D> class ParallelTimeLoop {
         fmt::print(log_, "Decompose  : {} slabs along {}, method {}, migration every {} steps{}\n",
                    comm_.size(), axisName(decomp_.axis),
                    decomp_.method == DecompositionMethod::simple ? "simple" : "balanced",
-                   decomp_.migrationInterval,
+                   fmt::format("{}{}", decomp_.migrationInterval,
+                               decomp_.migrationIntervalGiven ? "" : " (the default for this engine)"),
                    decomp_.method == DecompositionMethod::balanced
                        ? fmt::format(", bounds moved every {} steps", decomp_.rebalanceInterval)
                        : std::string());

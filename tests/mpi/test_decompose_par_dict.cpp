@@ -42,6 +42,7 @@ TEST(DecomposeParDict, ReadsEveryKey) {
     EXPECT_EQ(d.method, DecompositionMethod::balanced);
     EXPECT_EQ(d.axis, 1);
     EXPECT_EQ(d.migrationInterval, 5);
+    EXPECT_TRUE(d.migrationIntervalGiven); // kept on CUDA ranks too
     EXPECT_EQ(d.rebalanceInterval, 50);
 }
 
@@ -50,7 +51,9 @@ TEST(DecomposeParDict, Defaults) {
     const DecomposeParDict d = readDecomposeParDict(dir, 3);
     fs::remove_all(dir);
     EXPECT_EQ(d.axis, 0);
-    EXPECT_EQ(d.migrationInterval, 20);
+    EXPECT_EQ(d.migrationInterval, 20);     // CPU ranks
+    EXPECT_FALSE(d.migrationIntervalGiven); // so CUDA ranks take kGpuMigrationInterval
+    EXPECT_EQ(kGpuMigrationInterval, 200);
 }
 
 TEST(DecomposeParDict, Errors) {
