@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests sanitize racecheck mpi regcap seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -23,6 +23,12 @@ fi
 if has tests; then
   log tests
   (cd $B && ctest -L gpu --output-on-failure 2>&1 | tee "$OUTDIR/ctest-gpu.log" | grep -E "agreement|Passed|Failed|Skipped|tests passed|Expected|Which is|actual" | head -40)
+fi
+if has ab; then
+  log ab
+  # This tree against a baseline source archive on the same card (bench/gpu_ab.sh; AB_BASE, default base.tgz,
+  # made here with git archive and carried uncommitted).
+  if [[ -f ${AB_BASE:-base.tgz} ]]; then bash bench/gpu_ab.sh "${AB_BASE:-base.tgz}" "${AB_ROUNDS:-2}"; else echo "ab: no ${AB_BASE:-base.tgz}"; fi
 fi
 if has sanitize; then
   log sanitize
