@@ -18,6 +18,7 @@ template <int D> struct EngineRun {
     ParticleSet<D> ps;
     TimeState ts;
     Diagnostics dg;
+    double bytesPerParticle = 0; // the engine's device (or host) memory per particle
 };
 
 // steps steps of c from its seeded state on engine which, checked for faults and for the step count.
@@ -33,6 +34,7 @@ template <int D> EngineRun<D> runSteps(EngineChoice which, const LoadedCase<D>& 
     EngineRun<D> out;
     engine->getState(out.ps, out.ts);
     out.dg = engine->diagnostics();
+    out.bytesPerParticle = engine->bytesPerParticle();
     return out;
 }
 

@@ -38,8 +38,12 @@ class ScopedEnv {
 // "1": the one-thread force kernel of large cases.
 template <int D>
 test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R, const char* tpp,
-                       const char* minBlocks = "1") {
+                       const char* minBlocks = "1", const char* list = "0", const char* listCapacity = nullptr) {
     ScopedEnv q("SPHFOAM_FORCE_MINBLOCKS", minBlocks);
+    ScopedEnv l("SPHFOAM_NEIGHBOUR_LIST", list);
+    std::optional<ScopedEnv> lc;
+    if (listCapacity)
+        lc.emplace("SPHFOAM_NEIGHBOUR_LIST_CAPACITY", listCapacity);
     ScopedEnv r("SPHFOAM_CELLS_PER_REACH", R);
     ScopedEnv f("SPHFOAM_FULL_STENCIL", full ? "1" : "0");
     ScopedEnv t("SPHFOAM_TPP", tpp);
@@ -99,4 +103,46 @@ TEST(CudaStencil, RegisterCapEqualsTheUncappedKernel) {
     c3.settings.params.densityDiffusion = DensityDiffusionType::fourtakas2019; // the benchmark's scheme
     c3.settings.params.delta = 0.1;
     expectIdentical(run<3>(c3, 100, false, "3", "1", "8"), run<3>(c3, 100, false, "3", "1", "1"));
+}
+
+// The neighbour list of the one-thread force kernel (CudaNeighbourList.cu, bench/NOTES.md v14) holds every
+// entry within reach plus skin at the last sort, in the cell traversal's order: the same sums as walking the
+// cells, bit for bit, for the seed's scheme (Gaussian, Lennard-Jones walls) and the new cases' (Wendland C2,
+// DBC, delta-SPH) in 2D, and for DBC and mDBC in 3D. A capacity of 24 entries overflows for most particles,
+// which then walk their cells: still the same sums. The list's memory shows that it was built.
+TEST(CudaStencil, NeighbourListEqualsTheCellWalk) {
+    SPH_REQUIRE_GPU();
+    auto check = [](const auto& without, const auto& with) {
+        expectIdentical(with, without);
+        EXPECT_GT(with.bytesPerParticle, without.bytesPerParticle + 4 * 16) << "no list was built";
+    };
+    auto seed = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
+    {
+        SCOPED_TRACE("damBreakObstacle");
+        check(run<2>(seed, 300, false, "3", "1"), run<2>(seed, 300, false, "3", "1", "1", "1"));
+    }
+    auto dbc2 = test::loadCase<2>(test::sourceDir() / "cases/damBreak2D");
+    {
+        SCOPED_TRACE("damBreak2D");
+        check(run<2>(dbc2, 200, false, "3", "1"), run<2>(dbc2, 200, false, "3", "1", "1", "1"));
+    }
+    auto small3 = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
+    const auto base3 = run<3>(small3, 150, false, "3", "1");
+    {
+        SCOPED_TRACE("damBreak3DSmall");
+        check(base3, run<3>(small3, 150, false, "3", "1", "1", "1"));
+    }
+    {
+        SCOPED_TRACE("damBreak3DSmall, capacity 24 (overflows)");
+        check(base3, run<3>(small3, 150, false, "3", "1", "1", "1", "24"));
+    }
+    {
+        SCOPED_TRACE("damBreak3DSmall, 64-register cap");
+        check(run<3>(small3, 150, false, "3", "1", "8"), run<3>(small3, 150, false, "3", "1", "8", "1"));
+    }
+    auto mdbc = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DMdbc");
+    {
+        SCOPED_TRACE("damBreak3DMdbc");
+        check(run<3>(mdbc, 60, false, "3", "1"), run<3>(mdbc, 60, false, "3", "1", "1", "1"));
+    }
 }

@@ -93,4 +93,22 @@ __device__ __forceinline__ void forEachCandidate(const DeviceView<D>& v, const V
     });
 }
 
+// The candidates of particle i in the one-thread force kernel: its neighbour list where the engine built one
+// and it fits (CudaNeighbourList.cu), else the cells around x. Either way the entries within reach come in
+// increasing order, so the sums are the same bit for bit.
+template <int D, class F>
+__device__ __forceinline__ void forEachForceCandidate(const DeviceView<D>& v, int i, const Vec<D, float>& x,
+                                                      F&& f) {
+    if (v.list.entries) {
+        const std::uint32_t count = __ldg(&v.list.count[i]);
+        if (count <= v.list.capacity) {
+            const std::uint32_t* e = v.list.entries + i;
+            for (std::uint32_t k = 0; k < count; ++k)
+                f(__ldg(e + std::size_t(k) * v.list.stride));
+            return;
+        }
+    }
+    forEachCandidate<D>(v, x, f);
+}
+
 } // namespace sph::cuda

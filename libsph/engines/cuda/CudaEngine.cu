@@ -93,6 +93,7 @@ template <int D> void CudaEngine<D>::release() {
     pinSlot_ = nullptr;
     outsideCount_ = nullptr;
     hs_ = HaloScratch{};
+    v_.list = NeighbourListView{};
     deviceBytes_ = 0;
 }
 
@@ -242,6 +243,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
         if (t == 1 || t == 4 || t == 8 || t == 16 || t == 32)
             threadsPerParticle_ = t;
     }
+    setupNeighbourList(); // the one-thread force kernel of the serial engine (CudaNeighbourList.cu)
     if (!halo_)
         buildGraph(); // -parallel steps are launched one by one (advanceDecomposed)
 }
@@ -283,6 +285,7 @@ template <int D> void CudaEngine<D>::enqueueSort() {
         permute4(v_.A0, nullptr);
         permute4(v_.V0, nullptr);
     }
+    enqueueNeighbourList(); // in the new order, before kSortDone ends the sort
     kSortDone<<<1, 1, 0, stream_>>>(v_.ctrl);
     SPH_CUDA_LAUNCH("cell sort");
 }

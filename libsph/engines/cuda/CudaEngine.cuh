@@ -46,6 +46,10 @@ template <int D> class CudaEngine final : public Engine<D> {
     void reuseAllocation(int n);
     void* deviceAlloc(std::size_t bytes); // device memory freed by release()
     void enqueueSort();
+    // The force kernel's neighbour list (CudaNeighbourList.cu): sized and allocated at setState, rebuilt by
+    // every sort.
+    void setupNeighbourList();
+    void enqueueNeighbourList();
     void enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid);
     void faultResult(const Control& c, AdvanceResult& res) const;
     // -parallel (CudaEngineDecomposed.cu): the host-driven step loop, a step at a time with the collective

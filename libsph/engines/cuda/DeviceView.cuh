@@ -43,6 +43,17 @@ struct StepSettings {
     int symplectic; // kPredictPC/kCorrectPC: 1 = symplectic updates, 0 = predictor-corrector
 };
 
+// The neighbour list of the one-thread force kernel (CudaNeighbourList.cu): built at every cell sort, it
+// holds for each particle the entries within the sort's reach plus skin, in the cell traversal's order.
+// Entry k of particle i is at entries[k * stride + i], so a warp's 32 particles read 128 contiguous bytes per
+// k. count[i] > capacity marks a particle whose list did not fit: the force kernel walks its cells instead.
+struct NeighbourListView {
+    std::uint32_t* entries = nullptr; // null: no list, every particle walks its cells
+    std::uint32_t* count = nullptr;
+    std::uint32_t capacity = 0;
+    std::uint32_t stride = 0;
+};
+
 template <int D> struct DeviceView {
     int n;
     float4* A; // x, y, z, rho
@@ -63,6 +74,7 @@ template <int D> struct DeviceView {
     int cellsPerReach; // R: cells are (reach + skin) / R wide and the stencil is 2R + 1 cells per axis
     int clipRows;      // 1: visit only the stencil rows within reach, clipped (CellTraversal.cuh)
     float massFluid, massBoundary;
+    NeighbourListView list;
     SphParams<D, float> prm;
     StepSettings step;
     Control* ctrl;

@@ -58,7 +58,7 @@ __global__ void __launch_bounds__(128, MinBlocks)
                                                                     iBoundary ? v.massBoundary : v.massFluid);
         ParticleRates<D, float> r = ParticleRates<D, float>::zero();
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
-        forEachCandidate<D>(v, si.x, [&](std::uint32_t j) {
+        forEachForceCandidate<D>(v, i, si.x, [&](std::uint32_t j) {
             const float4 aj = __ldg(&v.A[j]);
             if (norm2(si.x - xyz<D>(aj)) < reach2) {
                 const float4 bj = __ldg(&v.B[j]);
