@@ -70,6 +70,8 @@ if has mpi; then
   # -parallel on 1 and 2 ranks (steps/s from the logs).
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=4
   timeout 300 mpirun --oversubscribe -np 2 $B/tests/mpi/sphMpiTests --gtest_filter='ParallelCuda.*' 2>&1 | tee "$OUTDIR/mpi-cuda-tests.log" | grep -E "CUDA ranks|OK|FAILED|PASSED|SKIPPED|Failure|Expected|Which is|actual" | head -30
+  # MPI_TIMING=0: the tests only
+  if [[ ${MPI_TIMING:-1} != 0 ]]; then
   w=$(mktemp -d); cp -a cases/damBreak3D "$w/serial"
   sed -i 's/^endTime:.*/endTime: 0.02/' "$w/serial/system/controlDict"
   $B/applications/sphSeed -case "$w/serial" > "$w/serial/log.sphSeed" 2>&1 || tail -5 "$w/serial/log.sphSeed"
@@ -88,6 +90,7 @@ if has mpi; then
   done
   for f in $runs; do echo "$f: $(grep -E '^Engine|^Particles' "$OUTDIR/mpi-$f.log" | tr '\n' ' ') $(grep -E 'steps/s|Migrations|ExecutionTime' "$OUTDIR/mpi-$f.log" | tail -3 | tr '\n' ' ')"; done
   rm -rf "$w"
+  fi
 fi
 if has seed; then
   log seed
