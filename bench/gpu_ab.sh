@@ -9,9 +9,11 @@ mkdir -p "$OUTDIR"
 base=${1:?usage: bench/gpu_ab.sh base.tgz [rounds]}
 rounds=${2:-2}
 src=$(mktemp -d)
-tar xzf "$base" -C "$src" || exit 1
-cmake -S "$src" -B "$src/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUTDIR/ab-configure.log" 2>&1 || { tail -20 "$OUTDIR/ab-configure.log"; exit 1; }
-cmake --build "$src/build" -j16 --target sphBenchmark > "$OUTDIR/ab-build.log" 2>&1 || { grep error "$OUTDIR/ab-build.log" | head; exit 1; }
+if [[ " ${AB_VARIANTS:-base} " == *" base "* ]]; then # the baseline is built only when it runs
+  tar xzf "$base" -C "$src" || exit 1
+  cmake -S "$src" -B "$src/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUTDIR/ab-configure.log" 2>&1 || { tail -20 "$OUTDIR/ab-configure.log"; exit 1; }
+  cmake --build "$src/build" -j16 --target sphBenchmark > "$OUTDIR/ab-build.log" 2>&1 || { grep error "$OUTDIR/ab-build.log" | head; exit 1; }
+fi
 for ((k = 0; k < rounds; ++k)); do
   # "new8": this tree with the 64-register cap (SPHFOAM_FORCE_MINBLOCKS=8); "list", "list8": with the force
   # kernel's neighbour list (SPHFOAM_NEIGHBOUR_LIST=1, bench/NOTES.md v14). AB_VARIANTS narrows the set.
