@@ -38,7 +38,8 @@ class ScopedEnv {
 // "1": the one-thread force kernel of large cases.
 template <int D>
 test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R, const char* tpp,
-                       const char* minBlocks = "1", const char* list = "0", const char* listCapacity = nullptr) {
+                       const char* minBlocks = "1", const char* list = "0",
+                       const char* listCapacity = nullptr) {
     ScopedEnv q("SPHFOAM_FORCE_MINBLOCKS", minBlocks);
     ScopedEnv l("SPHFOAM_NEIGHBOUR_LIST", list);
     std::optional<ScopedEnv> lc;

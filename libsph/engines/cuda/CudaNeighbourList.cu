@@ -1,13 +1,13 @@
 // The neighbour list of the one-thread force kernel (bench/NOTES.md v14). The cell traversal of the force
-// kernel visits ~380 candidates per particle in 3D (the stencil rows within reach plus skin) of which ~40 % are
-// neighbours; the lanes of a warp walk their own candidates in step, so the pair branch runs at nearly every
-// candidate for some lane and the warp pays it ~380 times (the session-7 profile: 19.5 of 32 lanes busy). A
-// list of the entries within reach plus skin at the last sort (~230 in 3D) is walked in fewer steps with more
-// lanes busy, and it is built once per sort (every 10-50 steps), by the same traversal.
+// kernel visits ~380 candidates per particle in 3D (the stencil rows within reach plus skin) of which ~40 %
+// are neighbours; the lanes of a warp walk their own candidates in step, so the pair branch runs at nearly
+// every candidate for some lane and the warp pays it ~380 times (the session-7 profile: 19.5 of 32 lanes
+// busy). A list of the entries within reach plus skin at the last sort (~230 in 3D) is walked in fewer steps
+// with more lanes busy, and it is built once per sort (every 10-50 steps), by the same traversal.
 //
 // Same sums, bit for bit: a pair within reach now was within reach + skin at the sort (the skin rule of
-// kSkinCheck keeps every particle within half the skin of its sorted position), so it is in the list; and both
-// the traversal and the list visit entries in increasing order (the rows of the traversal are disjoint,
+// kSkinCheck keeps every particle within half the skin of its sorted position), so it is in the list; and
+// both the traversal and the list visit entries in increasing order (the rows of the traversal are disjoint,
 // increasing ranges of the sorted arrays), so the neighbours within reach are summed in the same order either
 // way. CudaStencil.NeighbourListEqualsTheCellWalk checks it, with a capacity small enough to overflow too.
 //
@@ -112,7 +112,8 @@ template <int D> void CudaEngine<D>::setupNeighbourList() {
 template <int D> void CudaEngine<D>::enqueueNeighbourList() {
     if (!v_.list.entries)
         return;
-    kBuildNeighbourList<D><<<(n_ + kListBlock - 1) / kListBlock, kListBlock, 0, stream_>>>(v_, v_.list.count, 1);
+    kBuildNeighbourList<D>
+        <<<(n_ + kListBlock - 1) / kListBlock, kListBlock, 0, stream_>>>(v_, v_.list.count, 1);
 }
 
 template void CudaEngine<2>::setupNeighbourList();
