@@ -6,6 +6,7 @@
 #include "../common/GpuTestSupport.hpp"
 #include "core/Error.hpp"
 #include "io/StateFile.hpp"
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,7 +14,6 @@ using namespace sph;
 namespace fs = std::filesystem;
 
 namespace {
-
 
 struct Snapshot {
     ParticleSet<2> ps;
@@ -95,6 +95,18 @@ TEST(CudaRestart, PredictorCorrectorAgreesWithinFloatRoundOff) {
 TEST(CudaRestart, LeapfrogWithCarriedRatesAgreesWithinFloatRoundOff) {
     SPH_REQUIRE_GPU();
     restartAgrees(IntegratorType::leapfrog, "leapfrog");
+}
+
+// With the force kernel's neighbour list (one thread per particle), setState sorts the arrays before the
+// first step to size the list: the carried rates must still reach their particles (import then export gives
+// the same values, checked in restartAgrees).
+TEST(CudaRestart, LeapfrogWithTheNeighbourListAgreesWithinFloatRoundOff) {
+    SPH_REQUIRE_GPU();
+    ::setenv("SPHFOAM_TPP", "1", 1);
+    ::setenv("SPHFOAM_NEIGHBOUR_LIST", "1", 1);
+    restartAgrees(IntegratorType::leapfrog, "leapfrog, neighbour list");
+    ::unsetenv("SPHFOAM_TPP");
+    ::unsetenv("SPHFOAM_NEIGHBOUR_LIST");
 }
 
 TEST(CudaRestart, SymplecticAgreesWithinFloatRoundOff) {

@@ -109,8 +109,9 @@ TEST(CudaStencil, RegisterCapEqualsTheUncappedKernel) {
 // The neighbour list of the one-thread force kernel (CudaNeighbourList.cu, bench/NOTES.md v14) holds every
 // entry within reach plus skin at the last sort, in the cell traversal's order: the same sums as walking the
 // cells, bit for bit, for the seed's scheme (Gaussian, Lennard-Jones walls) and the new cases' (Wendland C2,
-// DBC, delta-SPH) in 2D, and for DBC and mDBC in 3D. A capacity of 24 entries overflows for most particles,
-// which then walk their cells: still the same sums. The list's memory shows that it was built.
+// DBC, delta-SPH) in 2D, the leapfrog integrator, and DBC and mDBC in 3D. A capacity of 24 entries overflows
+// for most particles, which then walk their cells: still the same sums. The list's memory shows that it was
+// built.
 TEST(CudaStencil, NeighbourListEqualsTheCellWalk) {
     SPH_REQUIRE_GPU();
     auto check = [](const auto& without, const auto& with) {
@@ -121,6 +122,12 @@ TEST(CudaStencil, NeighbourListEqualsTheCellWalk) {
     {
         SCOPED_TRACE("damBreakObstacle");
         check(run<2>(seed, 300, false, "3", "1"), run<2>(seed, 300, false, "3", "1", "1", "1"));
+    }
+    {
+        auto leapfrog = seed; // the integrator of the benchmark (and of CudaRestart's leapfrog test)
+        leapfrog.settings.integrator = IntegratorType::leapfrog;
+        SCOPED_TRACE("damBreakObstacle, leapfrog");
+        check(run<2>(leapfrog, 300, false, "3", "1"), run<2>(leapfrog, 300, false, "3", "1", "1", "1"));
     }
     auto dbc2 = test::loadCase<2>(test::sourceDir() / "cases/damBreak2D");
     {
@@ -136,6 +143,10 @@ TEST(CudaStencil, NeighbourListEqualsTheCellWalk) {
     {
         SCOPED_TRACE("damBreak3DSmall, capacity 24 (overflows)");
         check(base3, run<3>(small3, 150, false, "3", "1", "1", "1", "24"));
+    }
+    {
+        SCOPED_TRACE("damBreak3DSmall, capacity 90 (some overflow)");
+        check(base3, run<3>(small3, 150, false, "3", "1", "1", "1", "90"));
     }
     {
         SCOPED_TRACE("damBreak3DSmall, 64-register cap");

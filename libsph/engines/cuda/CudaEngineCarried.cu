@@ -39,7 +39,7 @@ template <int D> CarriedState<D> CudaEngine<D>::exportCarried() {
         return c;
     const Control ctrl = readControl();
     if (!ctrl.ratesValid)
-        return c; // no step since setState: the next step evaluates afresh anyway
+        return c;                          // no step since setState: the next step evaluates afresh anyway
     const std::size_t N = std::size_t(n_); // entries on the device: the owned particles, then any halo
     std::vector<float4> ra(N), rb(N);
     SPH_CUDA(cudaMemcpyAsync(ra.data(), v_.RaOld, N * 16, cudaMemcpyDeviceToHost, stream_));
@@ -73,17 +73,24 @@ template <int D> void CudaEngine<D>::importCarried(const CarriedState<D>& c) {
         throw Error(fmt::format(
             fmt::runtime("carried integrator state for {} particles given to an engine holding {}"), c.size(),
             N));
-    // setState left the device arrays in setState order (slot k = k) with a sort pending, and that sort
-    // permutes RaOld/RbOld with the state, so the rates go in at index i.
+    // The rates go to the entry that holds each particle: setState leaves the arrays in setState order, or
+    // already sorted by cell where it sized the neighbour list (CudaNeighbourList.cu), and every later sort
+    // permutes RaOld/RbOld with the state. slot[k] is the setState index of entry k.
+    std::vector<std::uint32_t> slot(N);
+    SPH_CUDA(cudaMemcpyAsync(slot.data(), v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaStreamSynchronize(stream_));
     std::vector<float4> ra(N), rb(N);
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t k = 0; k < N; ++k) {
+        const std::size_t i = slot[k] & kSlotIndexMask;
+        if (i >= N)
+            throw Error("carried integrator state: a device entry names no particle of this engine");
         float a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
         for (int d = 0; d < D; ++d) {
             a[d] = float(c.dvdt[d][i]);
             b[d] = float(c.xsph[d][i]);
         }
-        ra[i] = make_float4(a[0], a[1], a[2], float(c.drhodt[i]));
-        rb[i] = make_float4(b[0], b[1], b[2], float(c.dedt[i]));
+        ra[k] = make_float4(a[0], a[1], a[2], float(c.drhodt[i]));
+        rb[k] = make_float4(b[0], b[1], b[2], float(c.dedt[i]));
     }
     const float dtMin = float(c.stableDeltaT);
     unsigned dtBits = 0;

@@ -10,6 +10,12 @@
 // both the traversal and the list visit entries in increasing order (the rows of the traversal are disjoint,
 // increasing ranges of the sorted arrays), so the neighbours within reach are summed in the same order either
 // way. CudaStencil.NeighbourListEqualsTheCellWalk checks it, with a capacity small enough to overflow too.
+// The list relies on the skin rule with no slack: it needs both particles of a pair within half the skin of
+// their sorted positions, while the cell walk (rows around the current position) tolerates one particle
+// moving a whole skin. kSkinCheck's estimate (the sum so far plus two steps of the current largest move) can
+// be beaten by a step size that grows faster than that; the -parallel halo shares that exposure
+// (CudaHaloRefresh.cu). setState now sorts before the first step (to size the list), so importCarried maps
+// the rates through the slots.
 //
 // Cost: 4 B per entry per particle (~1 KB per particle in 3D), allocated only where the card has room for it
 // beside the rest; otherwise every particle walks its cells, as without the list.
@@ -79,7 +85,9 @@ bool listWanted() {
 // run; a particle that outgrows it walks its cells).
 template <int D> void CudaEngine<D>::setupNeighbourList() {
     v_.list = NeighbourListView{};
-    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || !listWanted())
+    // No skin, no list: the list's radius would then be the reach itself, and a predictor-stage evaluation
+    // could miss a pair that the cell walk (centred on the current position) still finds.
+    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || v_.step.skinHalf <= 0.f || !listWanted())
         return;
     enqueueSort();
     auto* count = reinterpret_cast<std::uint32_t*>(v_.Ra); // rates are dead until the first evaluation
