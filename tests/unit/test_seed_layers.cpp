@@ -296,11 +296,11 @@ TEST(SeedLayers, HydrostaticTankCase) {
     EXPECT_EQ(sd.boundaries[0].layerSide, BoundaryShape::LayerSide::outside);
     EXPECT_TRUE(sd.hydrostaticBoundaries);
     const auto s = seed<2>(sd);
-    EXPECT_EQ(s.counts.fluid, 50u * 25u);
-    // the box [-0.01, 1.01] x [-0.01, 0.69] m at 0.02 m: 51 x 35 intervals; layer l has a floor of 52 + 2l sites
-    // and two walls of 35 + l
-    EXPECT_EQ(s.counts.boundary, 122u + 126u + 130u);
-    EXPECT_NEAR(spacingStats(s.ps, ParticleKind::fluid, ParticleKind::boundary).first, 0.02, 1e-9);
+    EXPECT_EQ(s.counts.fluid, 100u * 50u);
+    // the box [-0.005, 1.005] x [-0.005, 0.695] m at 0.01 m: 101 x 70 intervals; layer l has a floor of
+    // 102 + 2l sites and two walls of 70 + l
+    EXPECT_EQ(s.counts.boundary, 242u + 246u + 250u);
+    EXPECT_NEAR(spacingStats(s.ps, ParticleKind::fluid, ParticleKind::boundary).first, 0.01, 1e-9);
     EXPECT_NEAR(s.meta.fluidHeight, 0.5, 1e-12);
     EXPECT_NEAR(s.meta.floorLevel, 0.0, 1e-12);
 }
