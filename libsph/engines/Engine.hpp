@@ -180,5 +180,8 @@ bool cudaEngineAvailable(std::string& why);
 std::string selectCudaDeviceForRank(int localRank);
 // "NVIDIA H100 80GB HBM3, sm_90, 132 SMs, 79.2 GiB", or why there is none.
 std::string cudaDeviceName();
+// -parallel: rate evaluations of this process's CUDA engines whose halo exchange overlapped their interior
+// forces (SPHFOAM_HALO_OVERLAP); 0 without CUDA.
+std::size_t cudaOverlappedHaloEvaluations();
 
 } // namespace sph

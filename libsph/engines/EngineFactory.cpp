@@ -27,7 +27,8 @@ std::string selectCudaDeviceForRank(int localRank) {
 
 std::string cudaDeviceName() {
     std::string why;
-    if (!cudaEngineAvailable(why)) return "none (" + why + ")";
+    if (!cudaEngineAvailable(why))
+        return "none (" + why + ")";
 #ifdef SPHFOAM_HAVE_CUDA
     return cudaDeviceDescription();
 #else
@@ -35,12 +36,20 @@ std::string cudaDeviceName() {
 #endif
 }
 
+#ifndef SPHFOAM_HAVE_CUDA
+std::size_t cudaOverlappedHaloEvaluations() {
+    return 0;
+}
+#endif
+
 template <int D>
 std::unique_ptr<Engine<D>> makeEngine(EngineChoice choice, const EngineSettings<D>& s, std::string& log) {
-    if (choice == EngineChoice::cpu) return std::make_unique<CpuEngine<D>>(s);
+    if (choice == EngineChoice::cpu)
+        return std::make_unique<CpuEngine<D>>(s);
     std::string why;
     bool gpu = cudaEngineAvailable(why);
-    if (choice == EngineChoice::cuda && !gpu) throw Error("engine cuda requested but " + why);
+    if (choice == EngineChoice::cuda && !gpu)
+        throw Error("engine cuda requested but " + why);
     if (!gpu) {
         log += "engine auto: no usable CUDA device (" + why + "); falling back to the CPU engine\n";
         return std::make_unique<CpuEngine<D>>(s);

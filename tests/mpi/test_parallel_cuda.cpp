@@ -138,5 +138,80 @@ TEST(ParallelCuda, ThreeDimensionsMatchSerialCuda) {
                                              equalWidthSlabs(comm.size(), 0, lo, hi), 100, "cuda 3D");
 }
 
+// SPHFOAM_HALO_OVERLAP=1 (CudaHaloOverlap.cu): the interior entries' forces run while the host exchanges the
+// halo values, the edge entries' after. The same decomposed run with and without the overlap must give the
+// same bits, since each entry's sum is the same; a wrong interior/edge split (an interior particle with a
+// halo neighbour) reads a stale halo and shows as a difference.
+template <int D>
+void expectOverlappedHaloEqualsSynchronousHalo(const std::filesystem::path& caseDir,
+                                               IntegratorType integrator, SlabBounds bounds, long steps,
+                                               const char* name) {
+    std::string why;
+    if (!everyRankHasAGpu(why))
+        GTEST_SKIP() << "no usable CUDA device: " << why;
+    const Communicator comm;
+    SeededCase<D> c = seedCaseInMemory<D>(caseDir);
+    c.settings.integrator = integrator;
+    ASSERT_GT(c.settings.verletSkin, 0) << "the overlap needs a skin (values-only refreshes)";
+    setenv("SPHFOAM_HALO_OVERLAP", "0", 1);
+    const DecomposedRun<D> sync = runDecomposed(c, c.settings, bounds, steps, 20, 0, EngineChoice::cuda);
+    const std::size_t before = cudaOverlappedHaloEvaluations();
+    setenv("SPHFOAM_HALO_OVERLAP", "1", 1);
+    const DecomposedRun<D> overlap = runDecomposed(c, c.settings, bounds, steps, 20, 0, EngineChoice::cuda);
+    unsetenv("SPHFOAM_HALO_OVERLAP");
+    const long long overlapped = comm.sum((long long)(cudaOverlappedHaloEvaluations() - before));
+    ASSERT_FALSE(sync.fault);
+    ASSERT_FALSE(overlap.fault);
+    if (comm.rank() != 0)
+        return;
+    std::cout << "[ " << name << " ] " << comm.size() << " CUDA ranks, " << steps << " steps: " << overlapped
+              << " overlapped evaluations (all ranks)\n";
+    EXPECT_GT(overlapped, 0) << "the overlap never ran: the test compared the synchronous path with itself";
+    ASSERT_EQ(sync.all.size(), overlap.all.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < sync.all.size(); ++i) {
+        bool same = sync.all.id[i] == overlap.all.id[i] && sync.all.rho[i] == overlap.all.rho[i];
+        for (int k = 0; k < D; ++k)
+            same = same && sync.all.x[k][i] == overlap.all.x[k][i] && sync.all.v[k][i] == overlap.all.v[k][i];
+        differ += same ? 0 : 1;
+    }
+    EXPECT_EQ(differ, 0u) << "particles whose state differs with the overlap, of " << sync.all.size();
+}
+
+TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHalo2D) {
+    const Communicator comm;
+    expectOverlappedHaloEqualsSynchronousHalo<2>(mpiCaseDir(), IntegratorType::predictorCorrector,
+                                                 columnCuts(comm.size()), 300,
+                                                 "overlap 2D predictorCorrector");
+}
+
+TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHaloDbcLeapfrog) {
+    const Communicator comm;
+    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
+    const SeededCase<2> c = seedCaseInMemory<2>(dir);
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < c.particles.size(); ++i)
+        if (c.particles.kind[i] == ParticleKind::fluid) {
+            lo = std::min(lo, c.particles.x[0][i]);
+            hi = std::max(hi, c.particles.x[0][i]);
+        }
+    expectOverlappedHaloEqualsSynchronousHalo<2>(dir, IntegratorType::leapfrog,
+                                                 equalWidthSlabs(comm.size(), 0, lo, hi), 300,
+                                                 "overlap DBC damBreak2D leapfrog");
+}
+
+TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHalo3D) {
+    const Communicator comm;
+    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DSmall";
+    const SeededCase<3> c = seedCaseInMemory<3>(dir);
+    double lo = 1e300, hi = -1e300;
+    for (double x : c.particles.x[0]) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+    }
+    expectOverlappedHaloEqualsSynchronousHalo<3>(dir, c.settings.integrator,
+                                                 equalWidthSlabs(comm.size(), 0, lo, hi), 100, "overlap 3D");
+}
+
 } // namespace
 } // namespace sph::test

@@ -71,6 +71,8 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
 
 template <int D> CudaEngine<D>::~CudaEngine() {
     release();
+    if (candidatesDown_)
+        cudaEventDestroy(candidatesDown_);
     if (hostCtrl_)
         cudaFreeHost(hostCtrl_);
     if (stream_)
@@ -341,22 +343,26 @@ template <int D, int TPP> struct ForceLaunch {
 };
 
 template <int D>
-void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid) {
+void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid, int pass) {
+    DeviceView<D> view = v_;
+    view.forcePass = pass;
+    view.edge = pass >= 0 ? hs_.edge : nullptr;
+    const DeviceView<D>& v = view;
     switch (threadsPerParticle_) {
     case 1:
-        ForceLaunch<D, 1>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        ForceLaunch<D, 1>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
         break;
     case 4:
-        ForceLaunch<D, 4>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        ForceLaunch<D, 4>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
         break;
     case 8:
-        ForceLaunch<D, 8>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        ForceLaunch<D, 8>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
         break;
     case 16:
-        ForceLaunch<D, 16>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        ForceLaunch<D, 16>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
         break;
     default:
-        ForceLaunch<D, 32>::run(n_, stream_, v_, a, b, reduceDt, onlyIfRatesInvalid);
+        ForceLaunch<D, 32>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
         break;
     }
     SPH_CUDA_LAUNCH("force");

@@ -12,6 +12,9 @@ namespace sph::cuda {
 
 struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers of captureState
 
+// -parallel: whether CUDA ranks overlap the halo exchange with the interior forces (CudaHaloOverlap.cu).
+bool haloOverlapWanted();
+
 template <int D> class CudaEngine final : public Engine<D> {
   public:
     explicit CudaEngine(const EngineSettings<D>& s);
@@ -50,7 +53,8 @@ template <int D> class CudaEngine final : public Engine<D> {
     // every sort.
     void setupNeighbourList();
     void enqueueNeighbourList();
-    void enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid);
+    // pass: -1 every entry; -parallel with the halo overlap, 0 the interior entries, 1 the edge entries
+    void enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid, int pass = -1);
     void faultResult(const Control& c, AdvanceResult& res) const;
     // -parallel (CudaEngineDecomposed.cu): the host-driven step loop, a step at a time with the collective
     // calls of the CPU engine; the halo refresh; growing the arrays while keeping the owned entries.
@@ -60,6 +64,16 @@ template <int D> class CudaEngine final : public Engine<D> {
     // (refreshHaloValues).
     void refreshHalo();
     void refreshHaloValues();
+    // refreshHaloValues in two halves, enqueued without waiting: the candidates' values into the pinned
+    // buffers; the halo's values from the host to their sorted entries.
+    void enqueueHaloCandidatesDown();
+    void enqueueHaloValuesUp(const ParticleSet<D>& halo);
+    // One rate evaluation of a rank (CudaHaloOverlap.cu): the halo refresh and the force kernel; with the
+    // overlap, the interior entries' forces run on the device while the host exchanges the halo values.
+    void evaluateWithHalo(float4* a, float4* b, int reduceDt);
+    // After a full refresh: edge flags (hs_.edge) of the sorted entries, from the halo's slab-axis
+    // coordinates.
+    void enqueueEdgeMarks(const ParticleSet<D>& halo);
     // The owned entries inside some other rank's band, in owned order, as host particles (the exchange's
     // input); their setState indices stay in haloSent_.
     ParticleSet<D> haloCandidates();
@@ -97,10 +111,15 @@ template <int D> class CudaEngine final : public Engine<D> {
         std::size_t tempBytes = 0;
         std::uint32_t* ownedPos = nullptr; // since the last sort: the entry of each owned setState index
         std::uint32_t* haloPos = nullptr;  // and of each halo particle (in the exchange's order)
+        std::uint8_t* edge = nullptr;      // halo overlap: 1 for the entries the edge force pass computes
+        double* haloAxis = nullptr; // the halo's slab-axis coordinates at the last full refresh, sorted
     } hs_;
-    std::vector<std::uint32_t> haloSent_; // setState indices of the candidates of the last full refresh
-    std::size_t haloSize_ = 0;            // halo particles of the last full refresh
-    bool fullRefreshDue_ = true;          // a new halo list and a sort before the next evaluation
+    bool haloOverlap_ = false;             // -parallel: SPHFOAM_HALO_OVERLAP (CudaHaloOverlap.cu)
+    std::vector<double> haloAxisHost_;     // the upload's source, alive until the full refresh's sync
+    cudaEvent_t candidatesDown_ = nullptr; // halo overlap: the candidates' values are in the pinned buffers
+    std::vector<std::uint32_t> haloSent_;  // setState indices of the candidates of the last full refresh
+    std::size_t haloSize_ = 0;             // halo particles of the last full refresh
+    bool fullRefreshDue_ = true;           // a new halo list and a sort before the next evaluation
     bool inSetStateOrder_ = true; // the owned entries are at [0, nOwned_) in setState order (no sort since)
     int numCells_ = 0;
     std::size_t deviceBytes_ = 0;

@@ -18,8 +18,9 @@
 // their sorted entries. A pair within the radius now was within radius + skin at the last full refresh, when
 // both particles were where the bands were tested, so no neighbour is missed; the second skin covers a step
 // that moves farther than the skin rule's estimate (CudaHaloRefresh.cu). With no skin (verletSkin 0) every
-// evaluation makes a new halo. Not overlapped with the
-// interior computation: a host round trip of the band's particles per evaluation (bench/NOTES.md).
+// evaluation makes a new halo. With SPHFOAM_HALO_OVERLAP=1 the values-only refresh overlaps the interior
+// entries' forces (CudaHaloOverlap.cu); otherwise the host round trip of the band's particles is paid
+// between the predictor and the force kernel at every evaluation (bench/NOTES.md).
 #include "engines/cuda/CellSortKernels.cuh"
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
@@ -60,6 +61,7 @@ template <int D> void CudaEngine<D>::setHaloExchange(HaloExchange<D>* h) {
         throw Error("boundaryForce type mdbc does not run with -parallel yet (run without -parallel, or use "
                     "type dynamic)");
     halo_ = h;
+    haloOverlap_ = h && haloOverlapWanted();
 }
 
 template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, long maxSteps) {
@@ -79,11 +81,10 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
                               : first   ? halo_->anyRank(!c.ratesValid && nOwned_ > 0)
                                         : !c.ratesValid;
         if (evaluate) {
-            refreshHalo();
             if (leapfrog)
-                enqueueForce(v_.RaOld, v_.RbOld, 1, 0);
+                evaluateWithHalo(v_.RaOld, v_.RbOld, 1);
             else
-                enqueueForce(v_.Ra, v_.Rb, 1, 0);
+                evaluateWithHalo(v_.Ra, v_.Rb, 1);
         }
         if (s_.adjustTimeStep) { // the smallest stable step of every rank's particles
             c = readControl();
@@ -104,8 +105,7 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
         else
             kPredictPC<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
         SPH_CUDA_LAUNCH("predictor");
-        refreshHalo();
-        enqueueForce(v_.Ra, v_.Rb, leapfrog ? 1 : 0, 0); // leapfrog: its step limit serves the next step
+        evaluateWithHalo(v_.Ra, v_.Rb, leapfrog ? 1 : 0); // leapfrog: its step limit serves the next step
         if (leapfrog)
             kCorrectLeapfrog<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
         else

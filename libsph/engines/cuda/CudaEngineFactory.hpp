@@ -15,12 +15,16 @@ std::string cudaSelectDevice(int localRank);
 
 template <int D> std::unique_ptr<Engine<D>> makeCudaEngine(const EngineSettings<D>& s);
 
+// -parallel: rate evaluations of this process's CUDA engines whose halo exchange overlapped the interior
+// forces (CudaHaloOverlap.cu), all engines together.
+std::size_t cudaOverlappedHaloEvaluations();
+
 } // namespace sph
 
 namespace sph {
 // Test hook: the device's neighbour sets (indices into ps) within radius, from the engine's own cell sort and
 // traversal, to compare against the CPU neighbour list.
 template <int D>
-std::vector<std::vector<std::uint32_t>> cudaNeighbourSets(const EngineSettings<D>& s, const ParticleSet<D>& ps,
-                                                          double radius);
+std::vector<std::vector<std::uint32_t>> cudaNeighbourSets(const EngineSettings<D>& s,
+                                                          const ParticleSet<D>& ps, double radius);
 } // namespace sph

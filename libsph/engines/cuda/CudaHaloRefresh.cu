@@ -204,6 +204,8 @@ template <int D> void CudaEngine<D>::allocateHaloScratch() {
     hs_.bands = (HaloBand*)alloc(kMaxHaloBands * sizeof(HaloBand));
     hs_.ownedPos = (std::uint32_t*)alloc(N * 4);
     hs_.haloPos = (std::uint32_t*)alloc(N * 4);
+    hs_.edge = (std::uint8_t*)alloc(N);
+    hs_.haloAxis = (double*)alloc(N * 8);
     hs_.tempBytes = 0;
     SPH_CUDA(cub::DeviceSelect::Flagged(nullptr, hs_.tempBytes, hs_.index, hs_.flag, hs_.selected, hs_.count,
                                         int(N), stream_));
@@ -291,20 +293,29 @@ template <int D> void CudaEngine<D>::packHaloRows(const ParticleSet<D>& halo, st
     }
 }
 
-// Between two full refreshes: the current values of the halo candidates down, exchangeAgain, the halo's up
-// to its sorted entries. Collective.
+// Between two full refreshes: the current values of the halo candidates down (enqueued; the pinned buffers
+// hold them once the stream has passed this point), exchangeAgain, the halo's up to its sorted entries.
+// Collective.
 template <int D> void CudaEngine<D>::refreshHaloValues() {
+    enqueueHaloCandidatesDown();
+    SPH_CUDA(cudaStreamSynchronize(stream_));
+    enqueueHaloValuesUp(halo_->exchangeAgain(candidatesFromPinned(haloSent_.size()))); // collective
+    SPH_CUDA(cudaStreamSynchronize(stream_)); // the pinned buffers are written again by the next refresh
+}
+
+template <int D> void CudaEngine<D>::enqueueHaloCandidatesDown() {
     const std::size_t count = haloSent_.size();
-    if (count) {
-        kGatherSent<<<blocksD((long long)count), kBlockD, 0, stream_>>>(
-            int(count), hs_.selected, hs_.ownedPos, v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
-        SPH_CUDA_LAUNCH("halo values: gather");
-        SPH_CUDA(cudaMemcpyAsync(pinA_, hs_.A, count * 16, cudaMemcpyDeviceToHost, stream_));
-        SPH_CUDA(cudaMemcpyAsync(pinB_, hs_.B, count * 16, cudaMemcpyDeviceToHost, stream_));
-        SPH_CUDA(cudaMemcpyAsync(pinE_, hs_.e, count * 4, cudaMemcpyDeviceToHost, stream_));
-        SPH_CUDA(cudaStreamSynchronize(stream_));
-    }
-    const ParticleSet<D> halo = halo_->exchangeAgain(candidatesFromPinned(count)); // collective
+    if (!count)
+        return;
+    kGatherSent<<<blocksD((long long)count), kBlockD, 0, stream_>>>(int(count), hs_.selected, hs_.ownedPos,
+                                                                    v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
+    SPH_CUDA_LAUNCH("halo values: gather");
+    SPH_CUDA(cudaMemcpyAsync(pinA_, hs_.A, count * 16, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaMemcpyAsync(pinB_, hs_.B, count * 16, cudaMemcpyDeviceToHost, stream_));
+    SPH_CUDA(cudaMemcpyAsync(pinE_, hs_.e, count * 4, cudaMemcpyDeviceToHost, stream_));
+}
+
+template <int D> void CudaEngine<D>::enqueueHaloValuesUp(const ParticleSet<D>& halo) {
     const std::size_t H = halo.size();
     if (H != haloSize_)
         throw Error(fmt::format(fmt::runtime("internal: the halo changed size between refreshes ({} to {})"),
@@ -317,7 +328,6 @@ template <int D> void CudaEngine<D>::refreshHaloValues() {
         kScatterHalo<D>
             <<<blocksD((long long)H), kBlockD, 0, stream_>>>(v_, int(H), hs_.haloPos, hs_.A, hs_.B, hs_.e);
         SPH_CUDA_LAUNCH("halo values: scatter");
-        SPH_CUDA(cudaStreamSynchronize(stream_)); // the pinned buffers are written again by the next refresh
     }
 }
 
@@ -390,6 +400,8 @@ template <int D> void CudaEngine<D>::refreshHalo() {
     enqueueSort();
     kEntryPositions<<<blocksD(n_), kBlockD, 0, stream_>>>(n_, nOwned_, v_.slot, hs_.ownedPos, hs_.haloPos);
     SPH_CUDA_LAUNCH("halo refresh: sorted positions");
+    if (haloOverlap_)
+        enqueueEdgeMarks(halo); // which entries the interior force pass computes until the next full refresh
     SPH_CUDA(cudaStreamSynchronize(stream_)); // the pinned buffers and haloSent_ are written again later
     fullRefreshDue_ = false;
 }
@@ -400,6 +412,8 @@ template ParticleSet<2> CudaEngine<2>::haloCandidates();
 template ParticleSet<2> CudaEngine<2>::candidatesFromPinned(std::size_t);
 template void CudaEngine<2>::packHaloRows(const ParticleSet<2>&, std::size_t);
 template void CudaEngine<2>::refreshHaloValues();
+template void CudaEngine<2>::enqueueHaloCandidatesDown();
+template void CudaEngine<2>::enqueueHaloValuesUp(const ParticleSet<2>&);
 template void CudaEngine<2>::refreshHalo();
 template void CudaEngine<3>::ensureCapacity(int);
 template void CudaEngine<3>::allocateHaloScratch();
@@ -407,6 +421,8 @@ template ParticleSet<3> CudaEngine<3>::haloCandidates();
 template ParticleSet<3> CudaEngine<3>::candidatesFromPinned(std::size_t);
 template void CudaEngine<3>::packHaloRows(const ParticleSet<3>&, std::size_t);
 template void CudaEngine<3>::refreshHaloValues();
+template void CudaEngine<3>::enqueueHaloCandidatesDown();
+template void CudaEngine<3>::enqueueHaloValuesUp(const ParticleSet<3>&);
 template void CudaEngine<3>::refreshHalo();
 
 } // namespace sph::cuda

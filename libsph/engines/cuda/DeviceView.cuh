@@ -75,6 +75,11 @@ template <int D> struct DeviceView {
     int clipRows;      // 1: visit only the stencil rows within reach, clipped (CellTraversal.cuh)
     float massFluid, massBoundary;
     NeighbourListView list;
+    // -parallel, halo overlap (CudaHaloOverlap.cu): forcePass 0 makes the force kernels compute only the
+    // entries with edge[i] == 0 (no halo particle within reach until the next full refresh), 1 only the
+    // others; -1 (every serial launch) computes every entry and reads no flag.
+    const std::uint8_t* edge = nullptr;
+    int forcePass = -1;
     SphParams<D, float> prm;
     StepSettings step;
     Control* ctrl;

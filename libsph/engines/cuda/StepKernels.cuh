@@ -34,6 +34,12 @@ template <int TPP, int D> __device__ __forceinline__ void groupReduce(ParticleRa
     }
 }
 
+// Whether entry i is computed by this launch: every entry, or with the halo overlap (-parallel) only the
+// interior (pass 0) or only the edge (pass 1) entries. An entry outside the pass is treated as a halo copy.
+template <int D> __device__ __forceinline__ bool inForcePass(const DeviceView<D>& v, int i) {
+    return v.forcePass < 0 || int(v.edge[i]) == v.forcePass;
+}
+
 // One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
 // below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue
 // traffic (a per-thread hit queue in local memory, v11, was slower still). MinBlocks > 1 caps the registers
@@ -47,7 +53,7 @@ __global__ void __launch_bounds__(128, MinBlocks)
         return;
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     float dtLocal = FLT_MAX;
-    const std::uint32_t iSlot = i < v.n ? v.slot[i] : kHaloBit;
+    const std::uint32_t iSlot = i < v.n && inForcePass(v, i) ? v.slot[i] : kHaloBit;
     const bool iBoundary = iSlot & kBoundaryBit;
     const auto& prm = v.prm;
     // DBC: boundary particles get their density rate as well (only that; they set no stable-step limit).
@@ -107,7 +113,7 @@ __global__ void __launch_bounds__(kForceBlock)
     const unsigned groupMask = (TPP == 32 ? 0xffffffffu : ((1u << TPP) - 1u)) << groupBase;
     std::uint32_t* q = queue + 2 * (threadIdx.x - lane); // 2*TPP entries per group
     const auto& prm = v.prm;
-    const std::uint32_t iSlot = i < v.n ? v.slot[i] : kHaloBit;
+    const std::uint32_t iSlot = i < v.n && inForcePass(v, i) ? v.slot[i] : kHaloBit;
     const bool iBoundary = iSlot & kBoundaryBit;
     // uniform within a group; DBC boundary particles get their density rate as well, halo copies none
     const bool active = !(iSlot & kHaloBit) && (!iBoundary || prm.boundary == BoundaryType::dynamic);
