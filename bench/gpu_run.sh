@@ -88,6 +88,13 @@ if has mpi; then
       runs="$runs $r"
     done
   done
+  # the halo overlap (bench/NOTES.md v15) at migration every 200 steps: np<N>m200o against np<N>m200
+  for np in 1 2; do
+    r=np${np}m200o
+    cp -a "$w/np${np}m200" "$w/$r"; rm -rf "$w/$r/log.sphFoam"
+    SPHFOAM_HALO_OVERLAP=1 timeout 120 mpirun --oversubscribe -x SPHFOAM_HALO_OVERLAP -np $np $B/applications/sphFoam -case "$w/$r" -engine cuda -parallel > "$OUTDIR/mpi-$r.log" 2>&1; echo "$r rc=$?"
+    runs="$runs $r"
+  done
   for f in $runs; do echo "$f: $(grep -E '^Engine|^Particles' "$OUTDIR/mpi-$f.log" | tr '\n' ' ') $(grep -E 'steps/s|Migrations|ExecutionTime' "$OUTDIR/mpi-$f.log" | tail -3 | tr '\n' ' ')"; done
   rm -rf "$w"
   fi

@@ -81,6 +81,10 @@ template <int D> class HaloExchange {
     // order, with current values; each goes to the ranks it went to then. Returns the same halo particles in
     // the same order, with their owners' current values.
     virtual ParticleSet<D> exchangeAgain(const ParticleSet<D>& candidates) = 0;
+    // After refresh(ps) and changes to ps's owned particles (collective): the halo behind them gets their
+    // owners' current values, the same particles in the same order (mDBC's boundary densities, set after the
+    // refresh from the halo's fluid).
+    virtual void refreshAgain(ParticleSet<D>& ps) = 0;
     virtual double globalMinDeltaT(double dt) = 0; // s, min over ranks; NaN when any rank's is NaN
     virtual bool anyRank(bool local) = 0;          // whether local is true on any rank
     // anyRank for each of the low kAnyRankBits bits of localFlags, in one collective (the step loop's votes)

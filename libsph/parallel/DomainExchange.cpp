@@ -69,25 +69,42 @@ template <int D> ParticleSet<D> DomainExchange<D>::exchange(const ParticleSet<D>
 }
 
 template <int D> ParticleSet<D> DomainExchange<D>::exchangeAgain(const ParticleSet<D>& candidates) {
-    const int ranks = comm_.size();
-    if (candidates.size() != candidates_ || int(sentTo_.size()) != ranks)
+    if (candidates.size() != candidates_)
         throw Error(
             fmt::format(fmt::runtime("internal: halo exchanged again with {} candidates, last time {}"),
                         candidates.size(), candidates_));
+    ParticleSet<D> out;
+    appendParticles(out, sendAgain(candidates));
+    return out;
+}
+
+template <int D> void DomainExchange<D>::refreshAgain(ParticleSet<D>& ps) {
+    // refresh() made the owned particles the candidates and appended the halo behind them
+    if (candidates_ != owned_ || ps.size() != owned_ + halo_)
+        throw Error(fmt::format(fmt::runtime("internal: halo refreshed again over {} particles, the refresh "
+                                             "left {} owned and {} halo"),
+                                ps.size(), owned_, halo_));
+    const auto in = sendAgain(ps); // reads only the owned particles (the indices sent last time)
+    for (std::size_t j = 0; j < in.size(); ++j)
+        storeParticle(ps, owned_ + j, in[j]);
+}
+
+template <int D> std::vector<ParticleRecord<D>> DomainExchange<D>::sendAgain(const ParticleSet<D>& from) {
+    const int ranks = comm_.size();
+    if (int(sentTo_.size()) != ranks)
+        throw Error("internal: halo exchanged again before any exchange");
     std::vector<std::vector<ParticleRecord<D>>> sendTo(ranks);
     for (int s = 0; s < ranks; ++s) {
         sendTo[s].reserve(sentTo_[s].size());
         for (const std::uint32_t i : sentTo_[s])
-            sendTo[s].push_back(packParticle(candidates, i));
+            sendTo[s].push_back(packParticle(from, i));
     }
-    const auto in = comm_.exchange(sendTo); // in rank order, each rank's in its order: as last time
+    auto in = comm_.exchange(sendTo); // in rank order, each rank's in its order: as last time
     if (in.size() != halo_)
         throw Error(
             fmt::format(fmt::runtime("internal: halo exchanged again brought {} particles, last time {}"),
                         in.size(), halo_));
-    ParticleSet<D> out;
-    appendParticles(out, in);
-    return out;
+    return in;
 }
 
 template <int D> double DomainExchange<D>::globalMinDeltaT(double dt) {

@@ -25,6 +25,7 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
     std::vector<HaloBand> bands(double lo, double hi, double margin) override;
     ParticleSet<D> exchange(const ParticleSet<D>& candidates) override;
     ParticleSet<D> exchangeAgain(const ParticleSet<D>& candidates) override;
+    void refreshAgain(ParticleSet<D>& ps) override;
     double globalMinDeltaT(double dt) override;
     bool anyRank(bool local) override;
     unsigned anyRankEach(unsigned localFlags) override;
@@ -47,6 +48,10 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
                           CarriedState<D>* carriedOut = nullptr) const;
 
   private:
+    // The particles of `from` that the last exchange() sent, sent again with from's values; what comes back
+    // (the same halo particles, in the same order). Collective.
+    std::vector<ParticleRecord<D>> sendAgain(const ParticleSet<D>& from);
+
     const Communicator& comm_;
     SlabBounds bounds_;
     double haloWidth_;

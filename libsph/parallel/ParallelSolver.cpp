@@ -44,9 +44,12 @@ template <int D> class ParallelTimeLoop {
         TimeState ts;
         std::string note;
         collectively(comm_, [&] { setup(ps, carried, ts, note); });
+        const double ghostReach = shareBoundaryGhosts(comm_, settings_, opt_.caseDir, ps);
         makeRankEngine(note);
+        // mDBC: a boundary particle's density comes from the fluid in reach of its ghost node, up to
+        // ghostReach farther than the particle itself; the halo is that much wider
         exchange_.emplace(comm_, initialBounds(comm_, decomp_, meta_, ps),
-                          interactionRadius(settings_.params));
+                          interactionRadius(settings_.params) + ghostReach);
         exchange_->migrate(ps, &carried); // rank 0 read the whole state: every particle goes to its owner
         engine_->setHaloExchange(&*exchange_);
         engine_->setState(ps, ts);
@@ -149,10 +152,6 @@ template <int D> class ParallelTimeLoop {
         if (comm_.rank() == 0)
             readState<D>(start_.stateFile, ps, ts, meta_, &carried);
         settings_ = makeEngineSettings<D>(dicts_, meta_);
-        if (settings_.params.boundary == BoundaryType::mdbc) // every rank reads the dictionaries: all stop
-            throw Error(
-                "boundaryForce type mdbc does not run with -parallel yet (run without -parallel, or use "
-                "type dynamic)");
         if (ts.deltaT <= 0)
             ts.deltaT = dicts_.control.deltaT;
     }
@@ -164,7 +163,17 @@ template <int D> class ParallelTimeLoop {
         const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
         std::string why, device;
         bool gpu = false;
-        if (choice != EngineChoice::cpu) {
+        // mDBC runs on CPU ranks only for now (the CUDA ranks' halo copies carry no ghost nodes)
+        const bool mdbc = settings_.params.boundary == BoundaryType::mdbc;
+        if (mdbc && choice == EngineChoice::cuda)
+            throw CollectiveError(
+                "boundaryForce type mdbc runs with -parallel on the CPU engine only (engine "
+                "cpu or auto), not yet on CUDA ranks");
+        if (mdbc && choice == EngineChoice::automatic)
+            note +=
+                "engine auto: boundaryForce type mdbc runs with -parallel on the CPU engine only; the CPU "
+                "engine on every rank\n";
+        if (choice != EngineChoice::cpu && !mdbc) {
             device = selectCudaDeviceForRank(comm_.localRank());
             gpu = cudaEngineAvailable(why);
         }
@@ -173,7 +182,7 @@ template <int D> class ParallelTimeLoop {
             if (choice == EngineChoice::cuda && !gpuEverywhere)
                 throw Error("engine cuda requested with -parallel but " +
                             (gpu ? std::string("another rank has no usable CUDA device") : why));
-            if (choice == EngineChoice::automatic && !gpuEverywhere)
+            if (choice == EngineChoice::automatic && !gpuEverywhere && !mdbc)
                 note += "engine auto: not every rank has a usable CUDA device (" +
                         (gpu ? std::string("another rank has none") : why) +
                         "); the CPU engine on every rank\n";

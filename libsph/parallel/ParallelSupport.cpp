@@ -1,6 +1,12 @@
 #include "parallel/ParallelSupport.hpp"
+#include "run/CaseSetup.hpp"
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <memory>
+#include <type_traits>
 
 namespace sph {
 
@@ -56,6 +62,54 @@ SlabBounds initialBounds(const Communicator& comm, const DecomposeParDict& dict,
     return equalWidthSlabs(comm.size(), axis, lo, hi);
 }
 
+template <int D>
+double shareBoundaryGhosts(const Communicator& comm, EngineSettings<D>& settings,
+                           const std::filesystem::path& caseDir, const ParticleSet<D>& ps) {
+    static_assert(std::is_trivially_copyable_v<Vec<D, double>>, "the ghost table travels as bytes");
+    if (settings.params.boundary != BoundaryType::mdbc)
+        return 0.0;
+    std::string blob;
+    collectively(comm, [&] {
+        if (comm.rank() != 0)
+            return;
+        attachBoundaryGhosts<D>(settings, caseDir, ps);
+        const BoundaryGhosts<D>& g = *settings.ghosts;
+        const double reach = maxGhostOffset(g, ps);
+        const std::uint64_t n = g.ids.size();
+        blob.resize(sizeof n + sizeof reach + n * (sizeof(std::int64_t) + sizeof(Vec<D, double>)));
+        char* at = blob.data();
+        auto put = [&](const void* src, std::size_t bytes) {
+            if (bytes)
+                std::memcpy(at, src, bytes);
+            at += bytes;
+        };
+        put(&n, sizeof n);
+        put(&reach, sizeof reach);
+        put(g.ids.data(), n * sizeof(std::int64_t));
+        put(g.position.data(), n * sizeof(Vec<D, double>));
+    });
+    comm.broadcast(blob, 0);
+    std::uint64_t n = 0;
+    double reach = 0;
+    const char* at = blob.data();
+    auto get = [&](void* dst, std::size_t bytes) {
+        if (bytes)
+            std::memcpy(dst, at, bytes);
+        at += bytes;
+    };
+    get(&n, sizeof n);
+    get(&reach, sizeof reach);
+    if (comm.rank() != 0) {
+        auto g = std::make_shared<BoundaryGhosts<D>>();
+        g->ids.resize(n);
+        g->position.resize(n);
+        get(g->ids.data(), n * sizeof(std::int64_t));
+        get(g->position.data(), n * sizeof(Vec<D, double>));
+        settings.ghosts = std::move(g);
+    }
+    return reach;
+}
+
 template Diagnostics globalDiagnostics<2>(const Communicator&, const ParticleSet<2>&, const Vec<2, double>&);
 template Diagnostics globalDiagnostics<3>(const Communicator&, const ParticleSet<3>&, const Vec<3, double>&);
 template SlabBounds balancedBounds<2>(const Communicator&, int, const ParticleSet<2>&);
@@ -64,5 +118,9 @@ template SlabBounds initialBounds<2>(const Communicator&, const DecomposeParDict
                                      const ParticleSet<2>&);
 template SlabBounds initialBounds<3>(const Communicator&, const DecomposeParDict&, const CaseMeta&,
                                      const ParticleSet<3>&);
+template double shareBoundaryGhosts<2>(const Communicator&, EngineSettings<2>&, const std::filesystem::path&,
+                                       const ParticleSet<2>&);
+template double shareBoundaryGhosts<3>(const Communicator&, EngineSettings<3>&, const std::filesystem::path&,
+                                       const ParticleSet<3>&);
 
 } // namespace sph

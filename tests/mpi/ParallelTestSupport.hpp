@@ -69,7 +69,9 @@ DecomposedRun<D> runDecomposed(const SeededCase<D>& c, const EngineSettings<D>& 
     if (comm.rank() == 0)
         ps = c.particles;
     const std::size_t n = c.particles.size();
-    DomainExchange<D> ex(comm, bounds, interactionRadius(s.params));
+    // as sphFoam -parallel: mDBC widens the halo by the largest ghost offset (shareBoundaryGhosts)
+    const double ghostReach = s.ghosts ? maxGhostOffset(*s.ghosts, c.particles) : 0.0;
+    DomainExchange<D> ex(comm, bounds, interactionRadius(s.params) + ghostReach);
     out.migrated += comm.sum((long long)ex.migrate(ps));
     checkIdSet(comm, ex, ps, n, "initial distribution", out.problems);
     std::string note;

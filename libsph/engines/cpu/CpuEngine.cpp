@@ -17,8 +17,10 @@ template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const Tim
     dynBound_.clear();
     const bool dynamic = s_.params.boundary == BoundaryType::dynamic;
     for (std::size_t i = 0; i < ps_.size(); ++i) {
-        if (ps_.kind[i] == ParticleKind::fluid) fluid_.push_back(std::uint32_t(i));
-        else if (dynamic) dynBound_.push_back(std::uint32_t(i));
+        if (ps_.kind[i] == ParticleKind::fluid)
+            fluid_.push_back(std::uint32_t(i));
+        else if (dynamic)
+            dynBound_.push_back(std::uint32_t(i));
     }
     setupMdbc(); // mDBC: the boundary particles and their ghosts (their densities are set, not integrated)
     ratesValid_ = false;
@@ -27,7 +29,8 @@ template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const Tim
 
 template <int D> CarriedState<D> CpuEngine<D>::exportCarried() {
     CarriedState<D> c;
-    if (!carriesStateBetweenSteps() || !ratesValid_) return c;
+    if (!carriesStateBetweenSteps() || !ratesValid_)
+        return c;
     const std::size_t n = ps_.size();
     c.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -44,10 +47,12 @@ template <int D> CarriedState<D> CpuEngine<D>::exportCarried() {
 }
 
 template <int D> void CpuEngine<D>::importCarried(const CarriedState<D>& c) {
-    if (!carriesStateBetweenSteps() || c.empty()) return;
+    if (!carriesStateBetweenSteps() || c.empty())
+        return;
     const std::size_t n = ps_.size();
     if (c.size() != n)
-        throw Error(fmt::format("carried integrator state for {} particles given to an engine holding {}", c.size(), n));
+        throw Error(fmt::format("carried integrator state for {} particles given to an engine holding {}",
+                                c.size(), n));
     rates_.assign(n, R::zero());
     for (std::size_t i = 0; i < n; ++i) {
         R& r = rates_[i];
@@ -64,11 +69,13 @@ template <int D> void CpuEngine<D>::importCarried(const CarriedState<D>& c) {
 }
 
 template <int D> std::size_t CpuEngine<D>::fluidOutsideDomain() {
-    if (!hasDomain<D>(s_.meta)) return 0;
+    if (!hasDomain<D>(s_.meta))
+        return 0;
     std::size_t count = 0;
     for (std::uint32_t i : fluid_) {
         double x[D];
-        for (int a = 0; a < D; ++a) x[a] = ps_.x[a][i];
+        for (int a = 0; a < D; ++a)
+            x[a] = ps_.x[a][i];
         count += outsideDomain<D>(s_.meta.domainMin.data(), s_.meta.domainMax.data(), x);
     }
     return count;
@@ -101,9 +108,11 @@ template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, cons
 
 template <int D> void CpuEngine<D>::buildNeighbours() {
     std::array<const double*, D> x;
-    for (int a = 0; a < D; ++a) x[a] = ps_.x[a].data();
+    for (int a = 0; a < D; ++a)
+        x[a] = ps_.x[a].data();
     double radius = interactionRadius(s_.params);
-    nl_.setOrderKey(halo_ ? ps_.id.data() : nullptr); // -parallel: neighbours in id order, as in the serial run
+    nl_.setOrderKey(halo_ ? ps_.id.data()
+                          : nullptr); // -parallel: neighbours in id order, as in the serial run
     if (s_.neighbourSearch == NeighbourSearch::allPairs)
         nl_.buildAllPairs(x, ps_.size(), radius);
     else
@@ -111,9 +120,14 @@ template <int D> void CpuEngine<D>::buildNeighbours() {
 }
 
 template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
-    if (halo_) halo_->refresh(ps_); // current copies of the other ranks' particles within reach
-    if (!mdbcBound_.empty())
-        updateMdbcDensity(); // mDBC: boundary densities from the fluid at their ghosts
+    if (halo_)
+        halo_->refresh(ps_); // current copies of the other ranks' particles within reach
+    if (s_.params.boundary == BoundaryType::mdbc) { // every rank, also one that owns no boundary particle
+        if (!mdbcBound_.empty())
+            updateMdbcDensity(); // mDBC: boundary densities from the fluid at their ghosts
+        if (halo_)
+            halo_->refreshAgain(ps_); // the owners' new boundary densities to the halo copies (collective)
+    }
     buildNeighbours();
     const std::size_t n = ps_.size();
     const auto& prm = s_.params;
@@ -130,18 +144,21 @@ template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
         std::uint32_t i = fluid_[f];
         R r = R::zero();
         for (const std::uint32_t* j = nl_.begin(i); j != nl_.end(i); ++j)
-            accumulateNeighbour(prm, fluidState_[i], fluidState_[*j], ps_.kind[*j] == ParticleKind::boundary, r);
+            accumulateNeighbour(prm, fluidState_[i], fluidState_[*j], ps_.kind[*j] == ParticleKind::boundary,
+                                r);
         finishRates(prm, r);
         out[i] = r;
     }
-    // DBC: the density rate of the boundary particles, from their fluid neighbours (all other rates stay zero)
+    // DBC: the density rate of the boundary particles, from their fluid neighbours (all other rates stay
+    // zero)
     const std::size_t nb = dynBound_.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < nb; ++b) {
         std::uint32_t i = dynBound_[b];
         R r = R::zero();
         for (const std::uint32_t* j = nl_.begin(i); j != nl_.end(i); ++j)
-            accumulateBoundaryDensity(prm, fluidState_[i], fluidState_[*j], ps_.kind[*j] == ParticleKind::boundary, r);
+            accumulateBoundaryDensity(prm, fluidState_[i], fluidState_[*j],
+                                      ps_.kind[*j] == ParticleKind::boundary, r);
         out[i] = r;
     }
 }
@@ -163,7 +180,8 @@ template <int D> double CpuEngine<D>::minParticleDt(const std::vector<R>& r) con
     for (std::uint32_t i : fluid_) {
         double c = taitSoundSpeed(s_.params.eos, ps_.rho[i]);
         double d = particleStableDt(s_.params, c, r[i].dvdt, r[i].maxMu);
-        if (!(d >= dt)) dt = d; // also catches NaN
+        if (!(d >= dt))
+            dt = d; // also catches NaN
     }
     return dt;
 }
@@ -185,7 +203,8 @@ template <int D> double CpuEngine<D>::stableDeltaT(const std::vector<R>& r) {
 // the ranks decide together (it votes no), or it would evaluate (exchanging the halo) while the others reduce
 // the step size. Later steps agree by themselves (leapfrog keeps its rates, the others never do).
 template <int D> bool CpuEngine<D>::ratesToEvaluate(bool firstStepOfAdvance) {
-    if (!halo_ || !carriesStateBetweenSteps() || !firstStepOfAdvance) return !ratesValid_;
+    if (!halo_ || !carriesStateBetweenSteps() || !firstStepOfAdvance)
+        return !ratesValid_;
     return halo_->anyRank(!ratesValid_ && owned_ > 0);
 }
 
@@ -208,12 +227,14 @@ template <int D> void CpuEngine<D>::stepPredictorCorrector(double dt) {
     for (std::size_t f = 0; f < fluid_.size(); ++f) {
         std::uint32_t i = fluid_[f];
         K sHalf = load(ps_, i), s0 = load(saved_, i);
-        store(ps_, i, symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
-                                 : pcCorrect(s0, sHalf.v, ratesNew_[i], dt));
+        store(ps_, i,
+              symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
+                         : pcCorrect(s0, sHalf.v, ratesNew_[i], dt));
     }
     advanceBoundaryDensity([&](std::uint32_t i) {
         K sHalf = load(ps_, i), s0 = load(saved_, i);
-        return symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt) : pcCorrect(s0, sHalf.v, ratesNew_[i], dt);
+        return symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
+                          : pcCorrect(s0, sHalf.v, ratesNew_[i], dt);
     });
     ratesValid_ = false; // the next step evaluates at the corrected state
 }
@@ -224,14 +245,16 @@ template <int D> void CpuEngine<D>::stepLeapfrog(double dt) {
         std::uint32_t i = fluid_[f];
         store(ps_, i, leapfrogDriftPredict(load(ps_, i), rates_[i], dt));
     }
-    advanceBoundaryDensity([&](std::uint32_t i) { return leapfrogDriftPredict(load(ps_, i), rates_[i], dt); });
+    advanceBoundaryDensity(
+        [&](std::uint32_t i) { return leapfrogDriftPredict(load(ps_, i), rates_[i], dt); });
     evaluateRates(ratesNew_);
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < fluid_.size(); ++f) {
         std::uint32_t i = fluid_[f];
         store(ps_, i, leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt));
     }
-    advanceBoundaryDensity([&](std::uint32_t i) { return leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt); });
+    advanceBoundaryDensity(
+        [&](std::uint32_t i) { return leapfrogCorrect(load(ps_, i), rates_[i], ratesNew_[i], dt); });
     std::swap(rates_, ratesNew_); // rates at n+1 become the start-of-step rates of the next step
 }
 
@@ -242,12 +265,17 @@ template <int D> bool CpuEngine<D>::checkState(AdvanceResult& res) const {
     for (std::uint32_t i : fluid_) {
         K k = load(ps_, i);
         bool finite = std::isfinite(k.rho) && std::isfinite(k.e);
-        for (int a = 0; a < D; ++a) finite = finite && std::isfinite(k.x[a]) && std::isfinite(k.v[a]);
-        const char* what = !finite ? "non-finite value" : (k.rho < lo || k.rho > hi) ? "density out of band" : nullptr;
-        if (!what) continue;
+        for (int a = 0; a < D; ++a)
+            finite = finite && std::isfinite(k.x[a]) && std::isfinite(k.v[a]);
+        const char* what = !finite                      ? "non-finite value"
+                           : (k.rho < lo || k.rho > hi) ? "density out of band"
+                                                        : nullptr;
+        if (!what)
+            continue;
         res.fault = true;
-        res.faultMessage = fmt::format("{} at particle id {} (x = {}, rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])",
-                                       what, ps_.id[i], fmt::join(k.x.c, k.x.c + D, " "), k.rho, lo, hi);
+        res.faultMessage =
+            fmt::format("{} at particle id {} (x = {}, rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])", what,
+                        ps_.id[i], fmt::join(k.x.c, k.x.c + D, " "), k.rho, lo, hi);
         return false;
     }
     return true;
@@ -257,18 +285,21 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
     AdvanceResult res;
     const double tiny = 1e-12 * std::max(1.0, std::abs(tTarget));
     while (res.steps < maxSteps && ts_.time < tTarget - tiny) {
-        if (ratesToEvaluate(res.steps == 0)) evaluateRates(rates_);
+        if (ratesToEvaluate(res.steps == 0))
+            evaluateRates(rates_);
         ratesValid_ = true; // evaluated now, or every rank that owns particles kept valid ones
         double dt = stableDeltaT(rates_);
         if (!(dt >= s_.minDeltaT)) {
             res.fault = true;
-            res.faultMessage = fmt::format("time step {:.3g} s fell below the floor {:.3g} s", dt, s_.minDeltaT);
+            res.faultMessage =
+                fmt::format("time step {:.3g} s fell below the floor {:.3g} s", dt, s_.minDeltaT);
             return res;
         }
         // Shorten the last step to land on the target; avoid a sliver of a step just before it.
         double remaining = tTarget - ts_.time;
         bool lands = dt > remaining || remaining - dt < 0.01 * dt;
-        if (lands) dt = remaining;
+        if (lands)
+            dt = remaining;
         if (s_.integrator == IntegratorType::leapfrog)
             stepLeapfrog(dt);
         else
@@ -283,12 +314,15 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
             res.faultMessage = kFaultOnAnotherRank;
             ok = false;
         }
-        if (!ok) return res;
+        if (!ok)
+            return res;
     }
     return res;
 }
 
-template <int D> Diagnostics CpuEngine<D>::diagnostics() { return computeDiagnostics(ps_, s_.params.g); }
+template <int D> Diagnostics CpuEngine<D>::diagnostics() {
+    return computeDiagnostics(ps_, s_.params.g);
+}
 
 template <int D> double CpuEngine<D>::bytesPerParticle() const {
     // state (x, v, rho, e, m, kind, id) + saved copy + two rate buffers + fluid state + neighbour list

@@ -23,7 +23,10 @@ template <int D> class CpuEngine final : public Engine<D> {
     void setHaloExchange(HaloExchange<D>* h) override;
 
     // Exposed for tests: the neighbour list of the current positions.
-    const NeighbourList<D>& neighbours() { buildNeighbours(); return nl_; }
+    const NeighbourList<D>& neighbours() {
+        buildNeighbours();
+        return nl_;
+    }
 
   private:
     using K = Kinematics<D, double>;
@@ -41,7 +44,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     ParticleSet<D> ps_;
     TimeState ts_;
     std::size_t owned_ = 0; // the particles setState gave (-parallel: the halo follows them in ps_)
-    std::vector<std::uint32_t> fluid_; // indices of fluid particles (boundaries are fixed)
+    std::vector<std::uint32_t> fluid_;    // indices of fluid particles (boundaries are fixed)
     std::vector<std::uint32_t> dynBound_; // DBC: indices of boundary particles, whose density is integrated
     template <class Step> void advanceBoundaryDensity(Step&& step); // DBC: step(i) -> K, density only kept
     // mDBC (CpuMdbc.cpp): the boundary particles and their ghost nodes, and the fluid binned by cell for the
@@ -49,13 +52,14 @@ template <int D> class CpuEngine final : public Engine<D> {
     std::vector<std::uint32_t> mdbcBound_;
     std::vector<Vec<D, double>> ghost_; // ghost_[b] of particle mdbcBound_[b]
     std::vector<std::uint32_t> fluidCellStart_, fluidSorted_, fluidCell_;
+    std::vector<std::uint32_t> ghostFluid_; // -parallel: the owned and halo fluid, in id order
     void setupMdbc();
     void updateMdbcDensity();
     K load(const ParticleSet<D>& p, std::size_t i) const;
     void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
 
-    // ps_ is the state (structure of arrays); saved_ holds the start-of-step state of the predictor-corrector.
-    // Rates are per-step scratch, one struct per particle.
+    // ps_ is the state (structure of arrays); saved_ holds the start-of-step state of the
+    // predictor-corrector. Rates are per-step scratch, one struct per particle.
     ParticleSet<D> saved_;
     std::vector<R> rates_, ratesNew_;
     bool ratesValid_ = false;

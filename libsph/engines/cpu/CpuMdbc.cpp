@@ -3,16 +3,15 @@
 #include "core/Error.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 #include "physics/Mdbc.hpp"
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace sph {
 
+// -parallel with mDBC: the solver widens the halo by the largest ghost offset, so the fluid in reach of an
+// owned boundary particle's ghost is owned or in the halo; each rank sets its own boundary particles'
+// densities, and refreshAgain hands them to the other ranks' halo copies before the rates are evaluated.
 template <int D> void CpuEngine<D>::setHaloExchange(HaloExchange<D>* h) {
-    // The ghosts of the boundary particles near a rank's edge would need the other ranks' fluid in reach of
-    // the ghost, which the halo (sized by the particles' own reach) does not guarantee.
-    if (h && s_.params.boundary == BoundaryType::mdbc)
-        throw Error("boundaryForce type mdbc does not run with -parallel yet (run without -parallel, or use "
-                    "type dynamic)");
     halo_ = h;
 }
 
@@ -44,13 +43,28 @@ template <int D> void CpuEngine<D>::updateMdbcDensity() {
     // order whatever the thread count.
     const CellGrid<D, double> grid =
         makeCellGrid<D, double>(s_.meta.domainMin.data(), s_.meta.domainMax.data(), k.radius * (1 + 1e-9));
-    const std::size_t nc = std::size_t(grid.numCells()), nf = fluid_.size();
+    // The fluid in id order: the owned fluid (in id order since the migration) merged with the halo's, so
+    // that each cell lists its fluid as the serial run's (id-ordered) state does and the sums are its bits.
+    const std::vector<std::uint32_t>* fluid = &fluid_;
+    if (halo_) {
+        std::vector<std::uint32_t> haloFluid;
+        for (std::size_t i = owned_; i < ps_.size(); ++i)
+            if (ps_.kind[i] == ParticleKind::fluid)
+                haloFluid.push_back(std::uint32_t(i));
+        const auto byId = [&](std::uint32_t a, std::uint32_t b) { return ps_.id[a] < ps_.id[b]; };
+        std::sort(haloFluid.begin(), haloFluid.end(), byId);
+        ghostFluid_.resize(fluid_.size() + haloFluid.size());
+        std::merge(fluid_.begin(), fluid_.end(), haloFluid.begin(), haloFluid.end(), ghostFluid_.begin(),
+                   byId);
+        fluid = &ghostFluid_;
+    }
+    const std::size_t nc = std::size_t(grid.numCells()), nf = fluid->size();
     fluidCell_.resize(nf);
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < nf; ++f) {
         Vec<D, double> p;
         for (int a = 0; a < D; ++a)
-            p[a] = ps_.x[a][fluid_[f]];
+            p[a] = ps_.x[a][(*fluid)[f]];
         fluidCell_[f] = std::uint32_t(grid.cellOf(p));
     }
     fluidCellStart_.assign(nc + 1, 0);
@@ -62,7 +76,7 @@ template <int D> void CpuEngine<D>::updateMdbcDensity() {
     {
         std::vector<std::uint32_t> cursor(fluidCellStart_.begin(), fluidCellStart_.end() - 1);
         for (std::size_t f = 0; f < nf; ++f)
-            fluidSorted_[cursor[fluidCell_[f]]++] = fluid_[f];
+            fluidSorted_[cursor[fluidCell_[f]]++] = (*fluid)[f];
     }
     const std::size_t nb = mdbcBound_.size();
 #pragma omp parallel for schedule(static)
