@@ -138,6 +138,25 @@ TEST(ParallelCuda, ThreeDimensionsMatchSerialCuda) {
                                              equalWidthSlabs(comm.size(), 0, lo, hi), 100, "cuda 3D");
 }
 
+TEST(ParallelCuda, MdbcMatchesSerialCuda) {
+    // mDBC walls: the halo widened by the largest ghost offset, each rank's wall densities from its owned and
+    // halo fluid, then a second values-only exchange to the halo copies. Cuts near the tank wall (x = 3.22 m)
+    // put a wall on one rank and the fluid at its ghosts on another (as ParallelMdbc.* on CPU ranks).
+    const Communicator comm;
+    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DMdbc";
+    const SeededCase<3> c = seedCaseInMemory<3>(dir);
+    ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
+    SlabBounds b;
+    b.axis = 0;
+    if (comm.size() >= 3)
+        b.cuts.push_back(2.61);
+    b.cuts.push_back(3.17);
+    while (int(b.cuts.size()) < comm.size() - 1)
+        b.cuts.push_back(3.40 + 0.1 * double(b.cuts.size()));
+    b.cutIds.assign(b.cuts.size(), SlabBounds::kWholePlane);
+    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 100, "cuda mDBC 3D");
+}
+
 // SPHFOAM_HALO_OVERLAP=1 (CudaHaloOverlap.cu): the interior entries' forces run while the host exchanges the
 // halo values, the edge entries' after. The same decomposed run with and without the overlap must give the
 // same bits, since each entry's sum is the same; a wrong interior/edge split (an interior particle with a

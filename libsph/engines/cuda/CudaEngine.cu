@@ -96,6 +96,8 @@ template <int D> void CudaEngine<D>::release() {
     outsideCount_ = nullptr;
     hs_ = HaloScratch{};
     v_.list = NeighbourListView{};
+    v_.ghost = nullptr; // freed with allocations_
+    ghostCapacity_ = 0;
     deviceBytes_ = 0;
 }
 

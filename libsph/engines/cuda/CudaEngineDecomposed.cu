@@ -56,12 +56,12 @@ __global__ void kSetDtMin(Control* c, float dtMin) {
 }
 } // namespace
 
+// mDBC: the solver widens the halo by the largest ghost offset; before each evaluation the rank sets its own
+// wall particles' densities from the fluid at their ghosts (owned and halo entries), and a second values-only
+// exchange hands them to the other ranks' halo copies (no overlap then).
 template <int D> void CudaEngine<D>::setHaloExchange(HaloExchange<D>* h) {
-    if (h && s_.params.boundary == BoundaryType::mdbc)
-        throw Error("boundaryForce type mdbc does not run with -parallel yet (run without -parallel, or use "
-                    "type dynamic)");
     halo_ = h;
-    haloOverlap_ = h && haloOverlapWanted();
+    haloOverlap_ = h && haloOverlapWanted() && s_.params.boundary != BoundaryType::mdbc;
 }
 
 template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, long maxSteps) {

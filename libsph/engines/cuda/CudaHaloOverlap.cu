@@ -96,6 +96,10 @@ template <int D> void CudaEngine<D>::evaluateWithHalo(float4* a, float4* b, int 
     const bool valuesOnly = !fullRefreshDue_ && v_.step.skinHalf > 0; // refreshHalo's own test
     if (!haloOverlap_ || !valuesOnly) {
         refreshHalo();
+        if (v_.ghost) { // mDBC: the owned walls' densities, then to the halo copies (CudaEngineDecomposed.cu)
+            enqueueMdbc();
+            refreshHaloValues();
+        }
         enqueueForce(a, b, reduceDt, 0);
         return;
     }

@@ -23,9 +23,9 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
     if (i >= v.n)
         return;
     const std::uint32_t s = v.slot[i];
-    if (!(s & kBoundaryBit))
+    if (!(s & kBoundaryBit) || (s & kHaloBit)) // -parallel: a halo copy's density is set by its owner
         return;
-    const float4 g4 = ghost[s & ~kBoundaryBit];
+    const float4 g4 = ghost[s & kSlotIndexMask];
     const Vec<D, float> xg = xyz<D>(g4);
     const float4 a = v.A[i];
     GhostMoments<D, float> acc{};
@@ -42,9 +42,10 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
 } // namespace
 
 template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
-    v_.ghost = nullptr;
-    if (s_.params.boundary != BoundaryType::mdbc || ps.size() == 0)
+    if (s_.params.boundary != BoundaryType::mdbc || ps.size() == 0) {
+        v_.ghost = nullptr;
         return;
+    }
     if (!s_.ghosts)
         throw Error("mdbc boundaries: the engine was given no ghost nodes");
     std::vector<float4> g(ps.size(), make_float4(0, 0, 0, 0));
@@ -60,12 +61,19 @@ template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
             x[k] = float((*p)[k]);
         g[i] = make_float4(x[0], x[1], x[2], 1.f);
     }
-    void* d = nullptr;
-    SPH_CUDA(cudaMalloc(&d, g.size() * sizeof(float4)));
-    allocations_.push_back(d);
-    deviceBytes_ += g.size() * sizeof(float4);
-    SPH_CUDA(cudaMemcpy(d, g.data(), g.size() * sizeof(float4), cudaMemcpyHostToDevice));
-    v_.ghost = static_cast<float4*>(d);
+    // -parallel calls setState at every migration: the buffer is kept while it has room (release() frees it
+    // with the other allocations and clears ghostCapacity_)
+    if (!v_.ghost || g.size() > ghostCapacity_) {
+        void* d = nullptr;
+        SPH_CUDA(cudaMalloc(&d, g.size() * sizeof(float4)));
+        allocations_.push_back(d);
+        deviceBytes_ += g.size() * sizeof(float4);
+        v_.ghost = static_cast<float4*>(d);
+        ghostCapacity_ = g.size();
+    }
+    // in stream order, after any kernel that still reads the buffer; g lives until the copy is done
+    SPH_CUDA(cudaMemcpyAsync(v_.ghost, g.data(), g.size() * sizeof(float4), cudaMemcpyHostToDevice, stream_));
+    SPH_CUDA(cudaStreamSynchronize(stream_));
 }
 
 template <int D> void CudaEngine<D>::enqueueMdbc() {
