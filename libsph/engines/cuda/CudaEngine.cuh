@@ -89,6 +89,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     // mDBC (CudaMdbc.cu): the ghost nodes of ps's boundary particles to the device; the density kernel.
     void uploadGhosts(const ParticleSet<D>& ps);
     void enqueueMdbc();
+    void freeGhosts();              // v_.ghost's buffer, freed and taken out of allocations_
     std::size_t ghostCapacity_ = 0; // mDBC: ghost nodes v_.ghost has room for
     Control readControl();
 

@@ -62,6 +62,7 @@ __global__ void kSetDtMin(Control* c, float dtMin) {
 template <int D> void CudaEngine<D>::setHaloExchange(HaloExchange<D>* h) {
     halo_ = h;
     haloOverlap_ = h && haloOverlapWanted() && s_.params.boundary != BoundaryType::mdbc;
+    fullRefreshDue_ = true; // the next evaluation makes the halo (and the overlap's edge marks) anew
 }
 
 template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, long maxSteps) {

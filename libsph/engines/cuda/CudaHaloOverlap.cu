@@ -96,7 +96,10 @@ template <int D> void CudaEngine<D>::evaluateWithHalo(float4* a, float4* b, int 
     const bool valuesOnly = !fullRefreshDue_ && v_.step.skinHalf > 0; // refreshHalo's own test
     if (!haloOverlap_ || !valuesOnly) {
         refreshHalo();
-        if (v_.ghost) { // mDBC: the owned walls' densities, then to the halo copies (CudaEngineDecomposed.cu)
+        // mDBC: the owned walls' densities, then to the halo copies (CudaEngineDecomposed.cu); on the
+        // boundary type, not on v_.ghost, which a rank that owns nothing lacks: every rank makes the same
+        // exchanges
+        if (s_.params.boundary == BoundaryType::mdbc) {
             enqueueMdbc();
             refreshHaloValues();
         }

@@ -173,6 +173,7 @@ template <int D> void CudaEngine<D>::ensureCapacity(int entries) {
     SPH_CUDA(cudaStreamSynchronize(stream_));
     const long long room = (long long)entries * 5 / 4 + 4096;
     allocate(nOwned_, int(std::min<long long>(room, (1ll << 30) - 1)));
+    uploadGhosts(host_); // mDBC: allocate() freed them (indexed by setState order, as host_)
     x0 = v_.A0 ? v_.A0 : v_.RaOld;
     x1 = v_.V0 ? v_.V0 : v_.RbOld;
     auto up = [&](void* dst, const void* src, std::size_t bytes) {

@@ -5,6 +5,7 @@
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
 #include "physics/Mdbc.hpp"
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace sph::cuda {
@@ -41,9 +42,22 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
 }
 } // namespace
 
+template <int D> void CudaEngine<D>::freeGhosts() {
+    if (!v_.ghost)
+        return;
+    const auto it = std::find(allocations_.begin(), allocations_.end(), (void*)v_.ghost);
+    if (it != allocations_.end()) { // always, unless release() has freed it already (then v_.ghost is null)
+        cudaFree(v_.ghost);
+        allocations_.erase(it);
+    }
+    deviceBytes_ -= ghostCapacity_ * sizeof(float4);
+    v_.ghost = nullptr;
+    ghostCapacity_ = 0;
+}
+
 template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
     if (s_.params.boundary != BoundaryType::mdbc || ps.size() == 0) {
-        v_.ghost = nullptr;
+        freeGhosts();
         return;
     }
     if (!s_.ghosts)
@@ -64,6 +78,7 @@ template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
     // -parallel calls setState at every migration: the buffer is kept while it has room (release() frees it
     // with the other allocations and clears ghostCapacity_)
     if (!v_.ghost || g.size() > ghostCapacity_) {
+        freeGhosts();
         void* d = nullptr;
         SPH_CUDA(cudaMalloc(&d, g.size() * sizeof(float4)));
         allocations_.push_back(d);
@@ -77,13 +92,15 @@ template <int D> void CudaEngine<D>::uploadGhosts(const ParticleSet<D>& ps) {
 }
 
 template <int D> void CudaEngine<D>::enqueueMdbc() {
-    if (!v_.ghost)
+    if (!v_.ghost || n_ == 0)
         return;
     kMdbcDensity<D><<<(n_ + kMdbcBlock - 1) / kMdbcBlock, kMdbcBlock, 0, stream_>>>(v_, v_.ghost);
 }
 
 template void CudaEngine<2>::uploadGhosts(const ParticleSet<2>&);
 template void CudaEngine<3>::uploadGhosts(const ParticleSet<3>&);
+template void CudaEngine<2>::freeGhosts();
+template void CudaEngine<3>::freeGhosts();
 template void CudaEngine<2>::enqueueMdbc();
 template void CudaEngine<3>::enqueueMdbc();
 
