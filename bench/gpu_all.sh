@@ -35,6 +35,13 @@ run_stage() { # name, command...
 # CASES2D / CASES3D choose the validation runs (default: the cases as committed and the resolution study).
 # A name <case>-mdbc runs a copy of cases/<case> with boundaryForce type mdbc in place of dynamic (made here,
 # on the machine's copy of the tree), to compare the two wall models at the GPU resolutions.
+# A name <case>-dx<DX> runs a copy of cases/<case> at the spacing DX (its ./setResolution DX), e.g.
+# damBreakWallPressure-dx0.0025 for H/dx = 240.
+for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; do
+    [[ $c =~ ^(.+)-dx([0-9.]+)$ && ! -d cases/$c ]] || continue
+    cp -a "cases/${BASH_REMATCH[1]}" "cases/$c"
+    (cd "cases/$c" && ./setResolution "${BASH_REMATCH[2]}" > /dev/null) || echo "WARNING: $c: setResolution failed"
+done
 for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; do
     [[ $c == *-mdbc && ! -d cases/$c ]] || continue
     cp -a "cases/${c%-mdbc}" "cases/$c"
