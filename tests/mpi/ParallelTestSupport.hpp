@@ -27,6 +27,32 @@ inline SlabBounds columnCuts(int ranks) {
     return b;
 }
 
+// Equal-width slabs along x over the x extent of ps's particles (of its fluid only when fluidOnly).
+template <int D> SlabBounds slabsOverTheXExtent(int ranks, const ParticleSet<D>& ps, bool fluidOnly) {
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (!fluidOnly || ps.kind[i] == ParticleKind::fluid) {
+            lo = std::min(lo, ps.x[0][i]);
+            hi = std::max(hi, ps.x[0][i]);
+        }
+    return equalWidthSlabs(ranks, 0, lo, hi);
+}
+
+// tests/data/damBreak3DMdbc cut along x near its walls: the column is x in [1.98, 3.22] against the tank wall
+// (boundary particles to x = 3.30). A cut 0.05 m inside the wall puts the wall on one rank and the fluid at
+// its ghosts on the other; with 3 ranks a second cut crosses the column; ranks beyond 3 get empty slabs.
+inline SlabBounds mdbcWallCuts(int ranks) {
+    SlabBounds b;
+    b.axis = 0;
+    if (ranks >= 3)
+        b.cuts.push_back(2.61);
+    b.cuts.push_back(3.17);
+    while (int(b.cuts.size()) < ranks - 1)
+        b.cuts.push_back(3.40 + 0.1 * double(b.cuts.size()));
+    b.cutIds.assign(b.cuts.size(), SlabBounds::kWholePlane);
+    return b;
+}
+
 template <int D> struct DecomposedRun {
     ParticleSet<D> all;     // rank 0: every particle at the end, sorted by id
     ParticleSet<D> owned;   // this rank's particles at the end

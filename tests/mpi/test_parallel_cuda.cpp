@@ -114,28 +114,17 @@ TEST(ParallelCuda, DynamicBoundariesMatchSerialCuda) {
     const Communicator comm;
     const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
     const SeededCase<2> c = seedCaseInMemory<2>(dir);
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t i = 0; i < c.particles.size(); ++i)
-        if (c.particles.kind[i] == ParticleKind::fluid) {
-            lo = std::min(lo, c.particles.x[0][i]);
-            hi = std::max(hi, c.particles.x[0][i]);
-        }
-    expectDecomposedCudaMatchesSerialCuda<2>(
-        dir, c.settings.integrator, equalWidthSlabs(comm.size(), 0, lo, hi), 300, "cuda DBC damBreak2D");
+    expectDecomposedCudaMatchesSerialCuda<2>(dir, c.settings.integrator,
+                                             slabsOverTheXExtent(comm.size(), c.particles, true), 300,
+                                             "cuda DBC damBreak2D");
 }
 
 TEST(ParallelCuda, ThreeDimensionsMatchSerialCuda) {
     const Communicator comm;
     const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DSmall";
     const SeededCase<3> c = seedCaseInMemory<3>(dir);
-    // equal-width slabs along x over the particles' extent
-    double lo = 1e300, hi = -1e300;
-    for (double x : c.particles.x[0]) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-    }
-    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator,
-                                             equalWidthSlabs(comm.size(), 0, lo, hi), 100, "cuda 3D");
+    expectDecomposedCudaMatchesSerialCuda<3>(
+        dir, c.settings.integrator, slabsOverTheXExtent(comm.size(), c.particles, false), 100, "cuda 3D");
 }
 
 TEST(ParallelCuda, MdbcMatchesSerialCuda) {
@@ -146,14 +135,7 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DMdbc";
     const SeededCase<3> c = seedCaseInMemory<3>(dir);
     ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
-    SlabBounds b;
-    b.axis = 0;
-    if (comm.size() >= 3)
-        b.cuts.push_back(2.61);
-    b.cuts.push_back(3.17);
-    while (int(b.cuts.size()) < comm.size() - 1)
-        b.cuts.push_back(3.40 + 0.1 * double(b.cuts.size()));
-    b.cutIds.assign(b.cuts.size(), SlabBounds::kWholePlane);
+    const SlabBounds b = mdbcWallCuts(comm.size());
     expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 100, "cuda mDBC 3D");
 }
 
@@ -208,14 +190,8 @@ TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHaloDbcLeapfrog) {
     const Communicator comm;
     const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
     const SeededCase<2> c = seedCaseInMemory<2>(dir);
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t i = 0; i < c.particles.size(); ++i)
-        if (c.particles.kind[i] == ParticleKind::fluid) {
-            lo = std::min(lo, c.particles.x[0][i]);
-            hi = std::max(hi, c.particles.x[0][i]);
-        }
     expectOverlappedHaloEqualsSynchronousHalo<2>(dir, IntegratorType::leapfrog,
-                                                 equalWidthSlabs(comm.size(), 0, lo, hi), 300,
+                                                 slabsOverTheXExtent(comm.size(), c.particles, true), 300,
                                                  "overlap DBC damBreak2D leapfrog");
 }
 
@@ -223,13 +199,8 @@ TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHalo3D) {
     const Communicator comm;
     const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "tests" / "data" / "damBreak3DSmall";
     const SeededCase<3> c = seedCaseInMemory<3>(dir);
-    double lo = 1e300, hi = -1e300;
-    for (double x : c.particles.x[0]) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-    }
-    expectOverlappedHaloEqualsSynchronousHalo<3>(dir, c.settings.integrator,
-                                                 equalWidthSlabs(comm.size(), 0, lo, hi), 100, "overlap 3D");
+    expectOverlappedHaloEqualsSynchronousHalo<3>(
+        dir, c.settings.integrator, slabsOverTheXExtent(comm.size(), c.particles, false), 100, "overlap 3D");
 }
 
 } // namespace

@@ -17,18 +17,8 @@ TEST(ParallelMdbc, ThreeDimensionsBitIdenticalToSerial) {
     ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
     ASSERT_TRUE(c.settings.ghosts);
     const double reach = maxGhostOffset(*c.settings.ghosts, c.particles);
-    EXPECT_GT(reach, c.meta.dx); // the outer layers' ghosts lie several dx into the fluid
-    // Slabs along x. The column is x in [1.98, 3.22] against the tank wall (boundary particles to x = 3.30):
-    // a cut 0.05 m inside the wall puts the wall on one rank and the fluid at its ghosts on the other; with
-    // 3 ranks a second cut crosses the column.
-    SlabBounds b;
-    b.axis = 0;
-    if (comm.size() >= 3)
-        b.cuts.push_back(2.61);
-    b.cuts.push_back(3.17);
-    while (int(b.cuts.size()) < comm.size() - 1)
-        b.cuts.push_back(3.40 + 0.1 * double(b.cuts.size())); // ranks beyond 3 get empty slabs
-    b.cutIds.assign(b.cuts.size(), SlabBounds::kWholePlane);
+    EXPECT_GT(reach, c.meta.dx);                    // the outer layers' ghosts lie several dx into the fluid
+    const SlabBounds b = mdbcWallCuts(comm.size()); // a wall on one rank, the fluid at its ghosts on another
     constexpr long kSteps = 40;
     const DecomposedRun<3> run = runDecomposed(c, c.settings, b, kSteps, 10);
     ASSERT_FALSE(run.fault);
