@@ -4,7 +4,8 @@
 # validation runs (damBreakWallPressure and hydrostaticTank, the damBreak2D resolution study, damBreak3D) and optionally benchmark
 # stages. Everything under $OUT is packed into $OUT/all.tgz at the end, also when the deadline cuts it short.
 # Usage: bash bench/gpu_all.sh [seconds] [extra gpu_run.sh stages...]   (default 560 s, no extra stages)
-#        FIRST_STAGES="build tests" (default "build tests sanitize"): the gpu_run.sh stages run first.
+#        FIRST_STAGES="build tests" (default "build tests sanitize"): the gpu_run.sh stages run first ("none": none).
+#        CASES2D="" / CASES3D="" / RESOLUTIONS="": skip that group of validation runs.
 # Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
@@ -49,7 +50,7 @@ for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; 
     grep -q "type: mdbc" "cases/$c/system/sphSchemes" || echo "WARNING: $c: no boundaryForce type dynamic to replace"
 done
 # shellcheck disable=SC2086
-run_stage validation2d validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation" -report "$OUTDIR/validation" ${CASES2D-damBreakWallPressure hydrostaticTank}
+[[ ${CASES2D-damBreakWallPressure hydrostaticTank} ]] && run_stage validation2d validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation" -report "$OUTDIR/validation" ${CASES2D-damBreakWallPressure hydrostaticTank}
 [[ ${RESOLUTIONS-25 50 100} ]] && run_stage resolution validation/resolutionStudy -nobuild -light -engine cuda -work "$OUTDIR/resolution" -report "$OUTDIR/resolution" ${RESOLUTIONS-25 50 100}
 # shellcheck disable=SC2086
 [[ ${CASES3D-damBreak3D} ]] && run_stage damBreak3D validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation3d" -report "$OUTDIR/validation3d" ${CASES3D-damBreak3D}

@@ -84,11 +84,11 @@ if has mpi; then
       r=np$np; ((mi == 20)) || r=np${np}m$mi
       cp -a "$w/serial" "$w/$r"; rm -rf "$w/$r/log.sphFoam"
       printf 'numberOfSubdomains: %s\nmethod: simple\naxis: x\nmigrationInterval: %s\n' $np $mi > "$w/$r/system/decomposeParDict"
-      timeout 120 mpirun --oversubscribe -np $np $B/applications/sphFoam -case "$w/$r" -engine cuda -parallel > "$OUTDIR/mpi-$r.log" 2>&1; echo "$r rc=$?"
+      SPHFOAM_HALO_OVERLAP=0 timeout 120 mpirun --oversubscribe -x SPHFOAM_HALO_OVERLAP -np $np $B/applications/sphFoam -case "$w/$r" -engine cuda -parallel > "$OUTDIR/mpi-$r.log" 2>&1; echo "$r rc=$?"
       runs="$runs $r"
     done
   done
-  # the halo overlap (bench/NOTES.md v15) at migration every 200 steps: np<N>m200o against np<N>m200
+  # the halo overlap (bench/NOTES.md v15; on by default with 2 ranks or more, so off above): np<N>m200o against np<N>m200
   for np in 1 2; do
     r=np${np}m200o
     cp -a "$w/np${np}m200" "$w/$r"; rm -rf "$w/$r/log.sphFoam"

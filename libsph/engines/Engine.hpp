@@ -69,6 +69,7 @@ template <int D> class HaloExchange {
     virtual ~HaloExchange() = default;
     virtual void refresh(ParticleSet<D>& ps) = 0; // ps: the setState particles first; resized
     virtual int axis() const = 0;                 // the slab axis
+    virtual int ranks() const = 0;                // how many ranks share the exchange
     // Phase 1 (collective): this rank's owned extent [lo, hi] along the axis (lo > hi when it owns none);
     // returns the bands the other ranks need from it, one per other rank, each wider than the interaction
     // radius by margin (m; 0 for a halo of this evaluation only).

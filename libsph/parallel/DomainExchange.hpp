@@ -22,6 +22,7 @@ template <int D> class DomainExchange final : public HaloExchange<D> {
     // HaloExchange, called by the engine: ps holds owned() owned particles (plus the previous halo, dropped).
     void refresh(ParticleSet<D>& ps) override;
     int axis() const override { return bounds_.axis; }
+    int ranks() const override { return comm_.size(); }
     std::vector<HaloBand> bands(double lo, double hi, double margin) override;
     ParticleSet<D> exchange(const ParticleSet<D>& candidates) override;
     ParticleSet<D> exchangeAgain(const ParticleSet<D>& candidates) override;

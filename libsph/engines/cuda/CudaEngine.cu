@@ -294,12 +294,13 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
-// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS blocks of 128 per SM; default: none),
-// for the benchmarks: 8 (64 registers) for the benchmark's and the new cases' schemes (bench/NOTES.md v12);
-// 10 or 12 for the generic kernel (v6).
+// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS blocks of 128 per SM). Default 8
+// (64 registers), which applies to the benchmark's and the new cases' schemes only: measured on an H100 in
+// session 10, +0.6 to +0.8 % in 2D and +5.6 to +5.9 % in 3D against no cap (bench/NOTES.md v12). 1: no cap;
+// 10 or 12: caps for the generic kernel (v6).
 int forceMinBlocks() { // read at each launch (graph capture): a test switches it between two engines
     const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
-    const int b = env ? std::atoi(env) : 1;
+    const int b = env ? std::atoi(env) : 8;
     return b == 8 || b == 10 || b == 12 ? b : 1;
 }
 

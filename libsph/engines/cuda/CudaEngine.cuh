@@ -13,7 +13,7 @@ namespace sph::cuda {
 struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers of captureState
 
 // -parallel: whether CUDA ranks overlap the halo exchange with the interior forces (CudaHaloOverlap.cu).
-bool haloOverlapWanted();
+bool haloOverlapWanted(int ranks);
 
 template <int D> class CudaEngine final : public Engine<D> {
   public:

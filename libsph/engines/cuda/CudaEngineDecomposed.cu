@@ -61,7 +61,7 @@ __global__ void kSetDtMin(Control* c, float dtMin) {
 // exchange hands them to the other ranks' halo copies (no overlap then).
 template <int D> void CudaEngine<D>::setHaloExchange(HaloExchange<D>* h) {
     halo_ = h;
-    haloOverlap_ = h && haloOverlapWanted() && s_.params.boundary != BoundaryType::mdbc;
+    haloOverlap_ = h && haloOverlapWanted(h->ranks()) && s_.params.boundary != BoundaryType::mdbc;
     fullRefreshDue_ = true; // the next evaluation makes the halo (and the overlap's edge marks) anew
 }
 

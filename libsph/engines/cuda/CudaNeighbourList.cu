@@ -19,7 +19,7 @@
 //
 // Cost: 4 B per entry per particle (~1 KB per particle in 3D), allocated only where the card has room for it
 // beside the rest; otherwise every particle walks its cells, as without the list.
-// SPHFOAM_NEIGHBOUR_LIST=1 turns it on; SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes the capacity (for the tests).
+// SPHFOAM_NEIGHBOUR_LIST=1 turns it on, 0 off (unset: on in 3D only); SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes the capacity (for the tests).
 #include "engines/cuda/CellSortKernels.cuh"
 #include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/CudaCheck.hpp"
@@ -73,9 +73,12 @@ template <int D> __global__ void kBuildNeighbourList(DeviceView<D> v, std::uint3
     countOut[i] = c;
 }
 
-bool listWanted() {
+// Unset: on in 3D, off in 2D, as measured on an H100 in session 10 (bench/NOTES.md v14): with the register
+// cap, +7.0 % (1.44M) and +11.1 % (3.30M) in 3D, but -2.6 % and -1.3 % in 2D, where ~22 neighbours per
+// particle leave little for the list to save and its reads cost more than the cell walk's.
+bool listWanted(int dim) {
     const char* env = std::getenv("SPHFOAM_NEIGHBOUR_LIST");
-    return env && std::atoi(env) == 1;
+    return env ? std::atoi(env) == 1 : dim == 3;
 }
 } // namespace
 
@@ -87,7 +90,7 @@ template <int D> void CudaEngine<D>::setupNeighbourList() {
     v_.list = NeighbourListView{};
     // No skin, no list: the list's radius would then be the reach itself, and a predictor-stage evaluation
     // could miss a pair that the cell walk (centred on the current position) still finds.
-    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || v_.step.skinHalf <= 0.f || !listWanted())
+    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || v_.step.skinHalf <= 0.f || !listWanted(D))
         return;
     enqueueSort();
     auto* count = reinterpret_cast<std::uint32_t*>(v_.Ra); // rates are dead until the first evaluation
