@@ -70,8 +70,8 @@ __global__ void kMarkEdge(int n, const float4* A, const std::uint32_t* slot, int
 } // namespace
 
 // SPHFOAM_HALO_OVERLAP=1 turns the overlap on, 0 off; unset: on with two ranks or more. Measured in session
-// 10 on one H100 (bench/NOTES.md v15): +4.2 % on 2 ranks sharing the card, -3.6 % on 1 rank, which has no
-// halo to wait for and only pays for the split force pass.
+// 10 on one H100 (bench/NOTES.md v15), between the writes: +9 % on 2 ranks sharing the card, -1.7 % on 1
+// rank, which has no halo to wait for and only pays for the split force pass.
 bool haloOverlapWanted(int ranks) {
     const char* env = std::getenv("SPHFOAM_HALO_OVERLAP");
     return env ? std::atoi(env) == 1 : ranks > 1;
