@@ -108,14 +108,17 @@ TEST(ParallelCuda, GrowingTheArraysKeepsTheState) {
     unsetenv("SPHFOAM_HALO_ROOM");
 }
 
+// cases/damBreak2D: DBC walls, whose particles' densities evolve and travel in the halo; symplectic,
+// delta-SPH, Wendland C2. Slabs over the particles' x extent cut the column (x in [0, a]).
+struct DamBreak2DCut {
+    std::filesystem::path dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
+    SeededCase<2> c = seedCaseInMemory<2>(dir);
+    SlabBounds bounds = slabsOverTheXExtent(Communicator().size(), c.particles, true);
+};
+
 TEST(ParallelCuda, DynamicBoundariesMatchSerialCuda) {
-    // cases/damBreak2D: DBC walls, whose particles' densities evolve and travel in the halo; symplectic,
-    // delta-SPH, Wendland C2. Slabs cut the column (x in [0, a]).
-    const Communicator comm;
-    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
-    const SeededCase<2> c = seedCaseInMemory<2>(dir);
-    expectDecomposedCudaMatchesSerialCuda<2>(dir, c.settings.integrator,
-                                             slabsOverTheXExtent(comm.size(), c.particles, true), 300,
+    const DamBreak2DCut d;
+    expectDecomposedCudaMatchesSerialCuda<2>(d.dir, d.c.settings.integrator, d.bounds, 300,
                                              "cuda DBC damBreak2D");
 }
 
@@ -187,11 +190,8 @@ TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHalo2D) {
 }
 
 TEST(ParallelCuda, OverlappedHaloEqualsTheSynchronousHaloDbcLeapfrog) {
-    const Communicator comm;
-    const auto dir = std::filesystem::path(SPHFOAM_SOURCE_DIR) / "cases" / "damBreak2D";
-    const SeededCase<2> c = seedCaseInMemory<2>(dir);
-    expectOverlappedHaloEqualsSynchronousHalo<2>(dir, IntegratorType::leapfrog,
-                                                 slabsOverTheXExtent(comm.size(), c.particles, true), 300,
+    const DamBreak2DCut d;
+    expectOverlappedHaloEqualsSynchronousHalo<2>(d.dir, IntegratorType::leapfrog, d.bounds, 300,
                                                  "overlap DBC damBreak2D leapfrog");
 }
 
