@@ -163,7 +163,8 @@ template <int D> class ParallelTimeLoop {
         const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
         std::string why, device;
         bool gpu = false;
-        // mDBC runs on CPU ranks only for now (the CUDA ranks' halo copies carry no ghost nodes)
+        // mDBC runs on CPU ranks only for now: the CUDA ranks' mDBC (CudaMdbc.cu) has not yet passed its
+        // agreement test with the serial CUDA run on a GPU (ParallelCuda.MdbcMatchesSerialCuda)
         const bool mdbc = settings_.params.boundary == BoundaryType::mdbc;
         if (mdbc && choice == EngineChoice::cuda)
             throw CollectiveError(
