@@ -53,6 +53,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     std::vector<Vec<D, double>> ghost_; // ghost_[b] of particle mdbcBound_[b]
     std::vector<std::uint32_t> fluidCellStart_, fluidSorted_, fluidCell_;
     std::vector<std::uint32_t> ghostFluid_; // -parallel: the owned and halo fluid, in id order
+    std::vector<std::uint32_t> haloFluid_;  // -parallel: the halo fluid, sorted by id (scratch of ghostFluid_)
     void setupMdbc();
     void updateMdbcDensity();
     K load(const ParticleSet<D>& p, std::size_t i) const;

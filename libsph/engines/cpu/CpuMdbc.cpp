@@ -47,7 +47,8 @@ template <int D> void CpuEngine<D>::updateMdbcDensity() {
     // that each cell lists its fluid as the serial run's (id-ordered) state does and the sums are its bits.
     const std::vector<std::uint32_t>* fluid = &fluid_;
     if (halo_) {
-        std::vector<std::uint32_t> haloFluid;
+        std::vector<std::uint32_t>& haloFluid = haloFluid_; // kept: this runs before every evaluation
+        haloFluid.clear();
         for (std::size_t i = owned_; i < ps_.size(); ++i)
             if (ps_.kind[i] == ParticleKind::fluid)
                 haloFluid.push_back(std::uint32_t(i));

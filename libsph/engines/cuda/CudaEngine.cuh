@@ -4,6 +4,7 @@
 // two host checks captured as one CUDA graph.
 #include "engines/Engine.hpp"
 #include "engines/cuda/DeviceView.cuh"
+#include <algorithm>
 #include <cuda_runtime.h>
 #include <memory>
 #include <vector>
@@ -14,6 +15,11 @@ struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers o
 
 // -parallel: whether CUDA ranks overlap the halo exchange with the interior forces (CudaHaloOverlap.cu).
 bool haloOverlapWanted(int ranks);
+
+// Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
+// block, since a rank may hold no particle.
+constexpr int kRankBlock = 128;
+inline int rankBlocks(long long n) { return std::max(1, int((n + kRankBlock - 1) / kRankBlock)); }
 
 template <int D> class CudaEngine final : public Engine<D> {
   public:

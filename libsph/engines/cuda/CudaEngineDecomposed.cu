@@ -33,10 +33,6 @@
 namespace sph::cuda {
 
 namespace {
-constexpr int kBlockD = 128;
-int blocksD(long long n) { // at least one block: a rank may hold no particle
-    return std::max(1, int((n + kBlockD - 1) / kBlockD));
-}
 
 __global__ void kBeginDecomposedAdvance(Control* c, double tTarget, int maxSteps) {
     c->tTarget = tTarget;
@@ -102,15 +98,15 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
         if (c.fault || c.done)
             break; // a step below the floor: the same on every rank (the same global step)
         if (leapfrog)
-            kDriftLeapfrog<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
+            kDriftLeapfrog<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         else
-            kPredictPC<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
+            kPredictPC<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         SPH_CUDA_LAUNCH("predictor");
         evaluateWithHalo(v_.Ra, v_.Rb, leapfrog ? 1 : 0); // leapfrog: its step limit serves the next step
         if (leapfrog)
-            kCorrectLeapfrog<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
+            kCorrectLeapfrog<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         else
-            kCorrectPC<D><<<blocksD(n_), kBlockD, 0, stream_>>>(v_);
+            kCorrectPC<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
         SPH_CUDA_LAUNCH("corrector");
         c = readControl();

@@ -34,10 +34,6 @@ std::size_t cudaOverlappedHaloEvaluations() {
 namespace sph::cuda {
 
 namespace {
-constexpr int kBlockE = 128;
-int blocksE(long long n) {
-    return std::max(1, int((n + kBlockE - 1) / kBlockE));
-}
 
 // edge[k] = 1 when some halo coordinate along the axis (haloAxis, sorted) is within width of entry k's;
 // halo entries are marked edge (the force kernels skip them in both passes anyway).
@@ -88,7 +84,7 @@ template <int D> void CudaEngine<D>::enqueueEdgeMarks(const ParticleSet<D>& halo
     const double reach = std::max(s_.params.kernel.radius, s_.params.lj.r0);
     // reach (with the bands' float-rounding margin) plus two skins: 4 skinHalf
     const double width = reach * (1 + 1e-5) + 4.0 * double(v_.step.skinHalf);
-    kMarkEdge<<<blocksE(n_), kBlockE, 0, stream_>>>(n_, v_.A, v_.slot, axis, hs_.haloAxis, int(H), width,
+    kMarkEdge<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.A, v_.slot, axis, hs_.haloAxis, int(H), width,
                                                     hs_.edge);
     SPH_CUDA_LAUNCH("halo overlap: edge marks");
 }

@@ -15,10 +15,6 @@
 namespace sph::cuda {
 
 namespace {
-constexpr int kBlockD = 128;
-int blocksD(long long n) { // at least one block: a rank may hold no particle
-    return std::max(1, int((n + kBlockD - 1) / kBlockD));
-}
 
 // dst[setState index] = src[entry] for the owned entries (halo entries are dropped).
 template <class T> __global__ void kToSetStateOrder(int n, const std::uint32_t* slot, const T* src, T* dst) {
@@ -221,7 +217,7 @@ template <int D> ParticleSet<D> CudaEngine<D>::haloCandidates() {
     if (No > 0) {
         const unsigned init[2] = {0xffffffffu, 0u};
         SPH_CUDA(cudaMemcpyAsync(hs_.extent, init, sizeof init, cudaMemcpyHostToDevice, stream_));
-        kAxisExtent<<<blocksD(No), kBlockD, 0, stream_>>>(No, v_.A, axis, hs_.extent);
+        kAxisExtent<<<rankBlocks(No), kRankBlock, 0, stream_>>>(No, v_.A, axis, hs_.extent);
         SPH_CUDA_LAUNCH("halo: owned extent");
         unsigned got[2];
         SPH_CUDA(cudaMemcpyAsync(got, hs_.extent, sizeof got, cudaMemcpyDeviceToHost, stream_));
@@ -240,11 +236,11 @@ template <int D> ParticleSet<D> CudaEngine<D>::haloCandidates() {
     if (No > 0 && !bands.empty()) {
         SPH_CUDA(cudaMemcpyAsync(hs_.bands, bands.data(), bands.size() * sizeof(HaloBand),
                                  cudaMemcpyHostToDevice, stream_));
-        kFlagBands<<<blocksD(No), kBlockD, 0, stream_>>>(No, v_.A, axis, hs_.bands, int(bands.size()),
+        kFlagBands<<<rankBlocks(No), kRankBlock, 0, stream_>>>(No, v_.A, axis, hs_.bands, int(bands.size()),
                                                          hs_.index, hs_.flag);
         SPH_CUDA(cub::DeviceSelect::Flagged(hs_.temp, hs_.tempBytes, hs_.index, hs_.flag, hs_.selected,
                                             hs_.count, No, stream_));
-        kGatherSelected<<<blocksD(No), kBlockD, 0, stream_>>>(hs_.count, hs_.selected, v_.A, v_.B, v_.e,
+        kGatherSelected<<<rankBlocks(No), kRankBlock, 0, stream_>>>(hs_.count, hs_.selected, v_.A, v_.B, v_.e,
                                                               hs_.A, hs_.B, hs_.e);
         SPH_CUDA_LAUNCH("halo: selection");
         SPH_CUDA(cudaMemcpyAsync(&count, hs_.count, sizeof count, cudaMemcpyDeviceToHost, stream_));
@@ -308,7 +304,7 @@ template <int D> void CudaEngine<D>::enqueueHaloCandidatesDown() {
     const std::size_t count = haloSent_.size();
     if (!count)
         return;
-    kGatherSent<<<blocksD((long long)count), kBlockD, 0, stream_>>>(int(count), hs_.selected, hs_.ownedPos,
+    kGatherSent<<<rankBlocks((long long)count), kRankBlock, 0, stream_>>>(int(count), hs_.selected, hs_.ownedPos,
                                                                     v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
     SPH_CUDA_LAUNCH("halo values: gather");
     SPH_CUDA(cudaMemcpyAsync(pinA_, hs_.A, count * 16, cudaMemcpyDeviceToHost, stream_));
@@ -327,7 +323,7 @@ template <int D> void CudaEngine<D>::enqueueHaloValuesUp(const ParticleSet<D>& h
         SPH_CUDA(cudaMemcpyAsync(hs_.B, pinB_, H * 16, cudaMemcpyHostToDevice, stream_));
         SPH_CUDA(cudaMemcpyAsync(hs_.e, pinE_, H * 4, cudaMemcpyHostToDevice, stream_));
         kScatterHalo<D>
-            <<<blocksD((long long)H), kBlockD, 0, stream_>>>(v_, int(H), hs_.haloPos, hs_.A, hs_.B, hs_.e);
+            <<<rankBlocks((long long)H), kRankBlock, 0, stream_>>>(v_, int(H), hs_.haloPos, hs_.A, hs_.B, hs_.e);
         SPH_CUDA_LAUNCH("halo values: scatter");
     }
 }
@@ -346,12 +342,12 @@ template <int D> void CudaEngine<D>::refreshHalo() {
         // Rates are dead at a refresh (the evaluation that follows writes them): their buffer is the scratch.
         auto unsort4 = [&](float4* a) {
             auto* tmp = v_.Ra;
-            kToSetStateOrder<float4><<<blocksD(n_), kBlockD, 0, stream_>>>(n_, v_.slot, a, tmp);
+            kToSetStateOrder<float4><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.slot, a, tmp);
             SPH_CUDA(cudaMemcpyAsync(a, tmp, No * 16, cudaMemcpyDeviceToDevice, stream_));
         };
         auto unsort1 = [&](std::uint32_t* a) {
             auto* tmp = (std::uint32_t*)v_.Ra;
-            kToSetStateOrder<std::uint32_t><<<blocksD(n_), kBlockD, 0, stream_>>>(n_, v_.slot, a, tmp);
+            kToSetStateOrder<std::uint32_t><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.slot, a, tmp);
             SPH_CUDA(cudaMemcpyAsync(a, tmp, No * 4, cudaMemcpyDeviceToDevice, stream_));
         };
         unsort4(v_.A);
@@ -394,12 +390,12 @@ template <int D> void CudaEngine<D>::refreshHalo() {
         SPH_CUDA(cudaMemcpyAsync(hs_.selected, haloSent_.data(), haloSent_.size() * 4, cudaMemcpyHostToDevice,
                                  stream_));
     if (H)
-        kHaloPressure<D><<<blocksD((long long)H), kBlockD, 0, stream_>>>(v_, int(No));
+        kHaloPressure<D><<<rankBlocks((long long)H), kRankBlock, 0, stream_>>>(v_, int(No));
     kRequestSort<<<1, 1, 0, stream_>>>(v_.ctrl);
     SPH_CUDA_LAUNCH("halo refresh");
     inSetStateOrder_ = false; // the sort reorders every entry
     enqueueSort();
-    kEntryPositions<<<blocksD(n_), kBlockD, 0, stream_>>>(n_, nOwned_, v_.slot, hs_.ownedPos, hs_.haloPos);
+    kEntryPositions<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, nOwned_, v_.slot, hs_.ownedPos, hs_.haloPos);
     SPH_CUDA_LAUNCH("halo refresh: sorted positions");
     if (haloOverlap_)
         enqueueEdgeMarks(halo); // which entries the interior force pass computes until the next full refresh
