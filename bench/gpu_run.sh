@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -161,6 +161,25 @@ if has variants; then
     echo "2D generic=$gen diffusion=$dd: $(SPHFOAM_FORCE_GENERIC=$gen $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -diffusion $dd -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D generic=$gen diffusion=$dd: $(SPHFOAM_FORCE_GENERIC=$gen $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -diffusion $dd -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done; done 2>&1 | tee "$OUTDIR/variants.log"
+fi
+if has targets; then
+  log targets
+  # The four scaling targets of issue 3 at the defaults as committed (no switches), two rounds.
+  for round in 1 2; do
+    echo "2D round $round: $($B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D round $round: $($B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/targets.log"
+fi
+if has diag; then
+  log diag
+  # mDBC on serial CUDA against the CPU engine at 1, 8 and 32 lanes per particle: the float noise that the
+  # decomposed mDBC test (ParallelCuda.MdbcMatchesSerialCuda) sees twice; then memcheck over the neighbour
+  # list and the register-capped kernel.
+  for tpp in 1 8 32; do
+    echo "TPP=$tpp: $(SPHFOAM_TPP=$tpp $B/tests/sphGpuTests --gtest_filter='CudaEngine.AgreesWithCpuMdbc3D' 2>&1 | grep -E 'mdbc agreement|OK|FAILED' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/diag-mdbc.log"
+  compute-sanitizer --tool memcheck --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter='CudaStencil.NeighbourList*:CudaStencil.RegisterCap*' > "$OUTDIR/memcheck-list.log" 2>&1
+  echo "memcheck list/cap rc=$? : $(grep -E 'ERROR SUMMARY' "$OUTDIR/memcheck-list.log" | tail -1) $(grep -cE 'OK \]' "$OUTDIR/memcheck-list.log") ok"
 fi
 if has big; then
   log big
