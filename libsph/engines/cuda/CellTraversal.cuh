@@ -17,6 +17,22 @@ template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, 
     return make_float4(v[0], v[1], D == 3 ? v[2] : 0.f, w);
 }
 
+// The low parts of the positions (PosLo), as a vector.
+template <int D> __device__ __forceinline__ Vec<D, float> loadLo(const PosLo<D>& p) {
+    Vec<D, float> r;
+    r[0] = p.x;
+    r[1] = p.y;
+    if constexpr (D == 3)
+        r[2] = p.z;
+    return r;
+}
+template <int D> __device__ __forceinline__ PosLo<D> packLo(const Vec<D, float>& v) {
+    if constexpr (D == 3)
+        return make_float4(v[0], v[1], v[2], 0.f);
+    else
+        return make_float2(v[0], v[1]);
+}
+
 // A step stops when the advance is done or faulted, and also when the skin is used up: the rest of the
 // graph's steps are skipped until the next graph launch, which starts with the sort.
 __device__ __forceinline__ bool halted(const Control* c) {

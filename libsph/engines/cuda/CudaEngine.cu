@@ -87,10 +87,11 @@ template <int D> void CudaEngine<D>::release() {
     for (void* p : allocations_)
         cudaFree(p);
     allocations_.clear();
-    for (void* p : {(void*)pinA_, (void*)pinB_, (void*)pinE_, (void*)pinSlot_})
+    for (void* p : {(void*)pinA_, (void*)pinB_, (void*)pinE_, (void*)pinSlot_, (void*)pinLo_})
         if (p)
             cudaFreeHost(p);
     pinA_ = pinB_ = nullptr;
+    pinLo_ = nullptr;
     pinE_ = nullptr;
     pinSlot_ = nullptr;
     outsideCount_ = nullptr;
@@ -117,10 +118,11 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
     const std::size_t N = std::size_t(capacity), C = std::size_t(numCells_) + 1;
     const std::size_t tiles = std::size_t(scanTiles((long long)C));
-    // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), and either the
-    // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog): 104 B, plus the cell
-    // table (4 B per cell).
-    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32) + C * 4 + tiles * 4 + sizeof(Control);
+    // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), either the
+    // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog), and the positions' low
+    // parts (8 B in 2D, 16 B in 3D): 112 or 120 B, plus the cell table (4 B per cell).
+    const std::size_t loBytes = compensatedPositions() ? sizeof(PosLo<D>) : 0;
+    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32 + loBytes) + C * 4 + tiles * 4 + sizeof(Control);
     std::size_t freeB = 0, totalB = 0;
     SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
     if (need > freeB)
@@ -134,6 +136,7 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     v_.A = (float4*)alloc(N * 16);
     v_.B = (float4*)alloc(N * 16);
     v_.e = (float*)alloc(N * 4);
+    v_.xlo = loBytes ? (PosLo<D>*)alloc(N * loBytes) : nullptr;
     v_.slot = (std::uint32_t*)alloc(N * 4);
     v_.Ra = (float4*)alloc(N * 32);
     v_.Rb = v_.Ra + N;
@@ -154,6 +157,10 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     SPH_CUDA(cudaMallocHost(&pinB_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinE_, N * 4));
     SPH_CUDA(cudaMallocHost(&pinSlot_, N * 4));
+    if (v_.xlo) {
+        SPH_CUDA(cudaMemsetAsync(v_.xlo, 0, N * loBytes, stream_)); // the halo entries' are never written
+        SPH_CUDA(cudaMallocHost(&pinLo_, N * loBytes));
+    }
     if (halo_)
         allocateHaloScratch();
 }
@@ -203,10 +210,17 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
 #pragma omp parallel for schedule(static) // each i its own rows (every migration of a -parallel GPU rank)
     for (long long i = 0; i < nSet; ++i) {
         float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
-        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+        float x[3] = {0, 0, 0}, u[3] = {0, 0, 0}, lo[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             x[k] = float(ps.x[k][i]);
+            lo[k] = float(ps.x[k][i] - double(x[k])); // what the float cannot hold (exact: |lo| < ulp(x) / 2)
             u[k] = float(ps.v[k][i]);
+        }
+        if (pinLo_) {
+            if constexpr (D == 3)
+                pinLo_[i] = make_float4(lo[0], lo[1], lo[2], 0.f);
+            else
+                pinLo_[i] = make_float2(lo[0], lo[1]);
         }
         pinA_[i] = make_float4(x[0], x[1], x[2], float(ps.rho[i]));
         pinB_[i] = make_float4(u[0], u[1], u[2], p);
@@ -218,6 +232,8 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     SPH_CUDA(cudaMemcpyAsync(v_.B, pinB_, N * 16, cudaMemcpyHostToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(v_.e, pinE_, N * 4, cudaMemcpyHostToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(v_.slot, pinSlot_, N * 4, cudaMemcpyHostToDevice, stream_));
+    if (v_.xlo)
+        SPH_CUDA(cudaMemcpyAsync(v_.xlo, pinLo_, N * sizeof(PosLo<D>), cudaMemcpyHostToDevice, stream_));
     Control c{};
     c.t = ts.time;
     c.step = ts.step;
@@ -279,6 +295,11 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     };
     permute4(v_.A, nullptr);
     permute4(v_.B, nullptr);
+    if (v_.xlo) {
+        auto* tmpLo = (PosLo<D>*)tmp4;
+        kGather<PosLo<D>><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, v_.xlo, tmpLo);
+        kCopyBack<PosLo<D>><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmpLo, v_.xlo, nullptr);
+    }
     permute1((std::uint32_t*)v_.e);
     permute1(v_.slot);
     if (v_.RaOld) {
@@ -298,6 +319,13 @@ template <int D> void CudaEngine<D>::enqueueSort() {
 // (64 registers), which applies to the benchmark's and the new cases' schemes only: measured on an H100 in
 // session 10, +0.6 to +0.8 % in 2D and +5.6 to +5.9 % in 3D against no cap (bench/NOTES.md v12). 1: no cap;
 // 10 or 12: caps for the generic kernel (v6).
+// SPHFOAM_COMPENSATED_POSITIONS=0: plain float position updates, without the low parts (the A/B test of
+// v16; bench/NOTES.md). Default on: read once per engine allocation.
+bool compensatedPositions() {
+    const char* env = std::getenv("SPHFOAM_COMPENSATED_POSITIONS");
+    return !(env && std::atoi(env) == 0);
+}
+
 int forceMinBlocks() { // read at each launch (graph capture): a test switches it between two engines
     const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
     const int b = env ? std::atoi(env) : 8;
@@ -468,8 +496,10 @@ template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts)
     SPH_CUDA(cudaMemcpyAsync(pinB_, v_.B, N * 16, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinE_, v_.e, N * 4, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinSlot_, v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
+    if (v_.xlo)
+        SPH_CUDA(cudaMemcpyAsync(pinLo_, v_.xlo, N * sizeof(PosLo<D>), cudaMemcpyDeviceToHost, stream_));
     Control c = readControl();
-    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N}, host_);
+    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N, pinLo_}, host_);
     ps = host_;
     ts.time = c.t;
     ts.step = c.step;

@@ -15,6 +15,8 @@ struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers o
 
 // -parallel: whether CUDA ranks overlap the halo exchange with the interior forces (CudaHaloOverlap.cu).
 bool haloOverlapWanted(int ranks);
+// Whether the engine keeps the positions' low parts (SPHFOAM_COMPENSATED_POSITIONS; CudaEngine.cu).
+bool compensatedPositions();
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.
@@ -144,6 +146,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     int captureFailedFor_ = -1; // the particle count for which the capture buffers did not fit
     float4 *pinA_ = nullptr, *pinB_ = nullptr;
     float* pinE_ = nullptr;
+    PosLo<D>* pinLo_ = nullptr; // the positions' low parts (null without them)
     std::uint32_t* pinSlot_ = nullptr;
     double lastDt_ = 0;
     unsigned* outsideCount_ = nullptr; // device: fluidOutsideDomain's counter

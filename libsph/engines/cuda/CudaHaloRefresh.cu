@@ -154,6 +154,7 @@ template <int D> void CudaEngine<D>::ensureCapacity(int entries) {
     std::vector<float4> a(No), b(No), extra0(No), extra1(No);
     std::vector<float> e(No);
     std::vector<std::uint32_t> slot(No);
+    std::vector<PosLo<D>> lo(v_.xlo ? No : 0);
     float4* x0 = v_.A0 ? v_.A0 : v_.RaOld; // the start-of-step state, or leapfrog's stored rates
     float4* x1 = v_.V0 ? v_.V0 : v_.RbOld;
     auto down = [&](void* dst, const void* src, std::size_t bytes) {
@@ -164,6 +165,8 @@ template <int D> void CudaEngine<D>::ensureCapacity(int entries) {
     down(b.data(), v_.B, No * 16);
     down(e.data(), v_.e, No * 4);
     down(slot.data(), v_.slot, No * 4);
+    if (v_.xlo)
+        down(lo.data(), v_.xlo, No * sizeof(PosLo<D>));
     down(extra0.data(), x0, No * 16);
     down(extra1.data(), x1, No * 16);
     SPH_CUDA(cudaStreamSynchronize(stream_));
@@ -180,6 +183,8 @@ template <int D> void CudaEngine<D>::ensureCapacity(int entries) {
     up(v_.B, b.data(), No * 16);
     up(v_.e, e.data(), No * 4);
     up(v_.slot, slot.data(), No * 4);
+    if (v_.xlo && !lo.empty())
+        up(v_.xlo, lo.data(), No * sizeof(PosLo<D>));
     up(x0, extra0.data(), No * 16);
     up(x1, extra1.data(), No * 16);
     *hostCtrl_ = c;
@@ -352,6 +357,11 @@ template <int D> void CudaEngine<D>::refreshHalo() {
         };
         unsort4(v_.A);
         unsort4(v_.B);
+        if (v_.xlo) {
+            auto* tmp = (PosLo<D>*)v_.Ra;
+            kToSetStateOrder<PosLo<D>><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.slot, v_.xlo, tmp);
+            SPH_CUDA(cudaMemcpyAsync(v_.xlo, tmp, No * sizeof(PosLo<D>), cudaMemcpyDeviceToDevice, stream_));
+        }
         unsort1((std::uint32_t*)v_.e);
         float4* carried[4] = {v_.A0, v_.V0, v_.RaOld, v_.RbOld};
         for (float4* a : carried)

@@ -16,14 +16,18 @@ struct CaptureBuffers {
     float4 *dA = nullptr, *dB = nullptr; // device snapshot
     float* dE = nullptr;
     std::uint32_t* dSlot = nullptr;
+    void* dLo = nullptr;                 // the positions' low parts (loBytes each; none when 0)
     float4 *hA = nullptr, *hB = nullptr; // pinned host copy
     float* hE = nullptr;
     std::uint32_t* hSlot = nullptr;
+    void* hLo = nullptr;
+    std::size_t loBytes = 0;
     cudaStream_t copyStream = nullptr;
     cudaEvent_t taken = nullptr, copied = nullptr;
     long long hostStep_ = -1; // for SPH_CUDA's messages
 
-    explicit CaptureBuffers(std::size_t count, long long step) : n(count), hostStep_(step) {
+    CaptureBuffers(std::size_t count, std::size_t lowPartBytes, long long step)
+        : n(count), loBytes(lowPartBytes), hostStep_(step) {
         try {
             SPH_CUDA(cudaStreamCreateWithFlags(&copyStream, cudaStreamNonBlocking));
             SPH_CUDA(cudaEventCreateWithFlags(&taken, cudaEventDisableTiming));
@@ -36,6 +40,10 @@ struct CaptureBuffers {
             SPH_CUDA(cudaMallocHost(&hB, n * 16));
             SPH_CUDA(cudaMallocHost(&hE, n * 4));
             SPH_CUDA(cudaMallocHost(&hSlot, n * 4));
+            if (loBytes) {
+                SPH_CUDA(cudaMalloc(&dLo, n * loBytes));
+                SPH_CUDA(cudaMallocHost(&hLo, n * loBytes));
+            }
         } catch (...) { // a half-built object gets no destructor call: free what was made
             release();
             throw;
@@ -43,10 +51,10 @@ struct CaptureBuffers {
     }
     ~CaptureBuffers() { release(); }
     void release() noexcept { // no throw: also during unwinding
-        for (void* p : {(void*)dA, (void*)dB, (void*)dE, (void*)dSlot})
+        for (void* p : {(void*)dA, (void*)dB, (void*)dE, (void*)dSlot, dLo})
             if (p)
                 cudaFree(p);
-        for (void* p : {(void*)hA, (void*)hB, (void*)hE, (void*)hSlot})
+        for (void* p : {(void*)hA, (void*)hB, (void*)hE, (void*)hSlot, hLo})
             if (p)
                 cudaFreeHost(p);
         if (taken)
@@ -61,6 +69,7 @@ struct CaptureBuffers {
         hA = hB = nullptr;
         hE = nullptr;
         hSlot = nullptr;
+        dLo = hLo = nullptr;
         taken = copied = nullptr;
         copyStream = nullptr;
     }
@@ -81,7 +90,7 @@ template <int D> class CudaStateCapture final : public StateCapture<D> {
             throw Error("internal: a CUDA state capture was collected twice");
         SPH_CUDA(cudaEventSynchronize(b_->copied));
         ps = *templ_; // masses, kinds, ids (and sizes); the rest is overwritten
-        unpackDeviceState<D>({b_->hA, b_->hB, b_->hE, b_->hSlot, b_->n}, ps);
+        unpackDeviceState<D>({b_->hA, b_->hB, b_->hE, b_->hSlot, b_->n, b_->hLo}, ps);
         b_.reset(); // the engine may reuse the buffers from now on
     }
 
@@ -101,10 +110,11 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
     // After one failure to allocate them (for this particle count) every later write downloads directly.
     if (captureFailedFor_ == n_)
         return Engine<D>::captureState();
-    if (!capture_ || capture_->n != N || capture_.use_count() > 1) {
+    const std::size_t loBytes = v_.xlo ? sizeof(PosLo<D>) : 0;
+    if (!capture_ || capture_->n != N || capture_->loBytes != loBytes || capture_.use_count() > 1) {
         capture_.reset();
         try {
-            capture_ = std::make_shared<CaptureBuffers>(N, hostStep_);
+            capture_ = std::make_shared<CaptureBuffers>(N, loBytes, hostStep_);
         } catch (const Error&) {
             (void)cudaGetLastError(); // an out-of-memory error is not sticky; clear it
             captureFailedFor_ = n_;
@@ -117,12 +127,16 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
     SPH_CUDA(cudaMemcpyAsync(b.dB, v_.B, N * 16, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(b.dE, v_.e, N * 4, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(b.dSlot, v_.slot, N * 4, cudaMemcpyDeviceToDevice, stream_));
+    if (loBytes)
+        SPH_CUDA(cudaMemcpyAsync(b.dLo, v_.xlo, N * loBytes, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaEventRecord(b.taken, stream_));
     SPH_CUDA(cudaStreamWaitEvent(b.copyStream, b.taken, 0));
     SPH_CUDA(cudaMemcpyAsync(b.hA, b.dA, N * 16, cudaMemcpyDeviceToHost, b.copyStream));
     SPH_CUDA(cudaMemcpyAsync(b.hB, b.dB, N * 16, cudaMemcpyDeviceToHost, b.copyStream));
     SPH_CUDA(cudaMemcpyAsync(b.hE, b.dE, N * 4, cudaMemcpyDeviceToHost, b.copyStream));
     SPH_CUDA(cudaMemcpyAsync(b.hSlot, b.dSlot, N * 4, cudaMemcpyDeviceToHost, b.copyStream));
+    if (loBytes)
+        SPH_CUDA(cudaMemcpyAsync(b.hLo, b.dLo, N * loBytes, cudaMemcpyDeviceToHost, b.copyStream));
     SPH_CUDA(cudaEventRecord(b.copied, b.copyStream));
     const Control c = readControl(); // waits for the device-side copy only (the engine stream is idle)
     TimeState ts;

@@ -6,6 +6,8 @@
 #include "neighbours/CellGrid.hpp"
 #include "physics/SphParams.hpp"
 #include <cstdint>
+#include <cuda_runtime.h>
+#include <type_traits>
 
 namespace sph::cuda {
 
@@ -54,11 +56,17 @@ struct NeighbourListView {
     std::uint32_t stride = 0;
 };
 
+// The low parts of the float positions (core/CompensatedSum.hpp): x, y in 2D, x, y, z (w unused) in 3D.
+template <int D> using PosLo = std::conditional_t<D == 2, float2, float4>;
+
 template <int D> struct DeviceView {
     int n;
     float4* A; // x, y, z, rho
     float4* B; // vx, vy, vz, P/rho^2
     float* e;  // specific internal energy
+    // m: the positions' low parts, x = A.xyz + xlo exactly (compensated update, v16); null with
+    // SPHFOAM_COMPENSATED_POSITIONS=0 (the plain float update)
+    PosLo<D>* xlo;
     std::uint32_t* slot;
     float4* Ra;    // rates: dv/dt (xyz), drho/dt
     float4* Rb;    // rates: XSPH correction (xyz), de/dt

@@ -15,6 +15,7 @@ struct PinnedState {
     const float* e;            // J/kg
     const std::uint32_t* slot; // index in the setState set, bits 31/30 marking boundary/halo particles
     std::size_t n;
+    const void* lo = nullptr; // PosLo<D>: the positions' low parts, added in double; null: none
 };
 
 // Scatters h into ps (already sized, with masses, kinds and ids): positions, velocities, densities, energies.
@@ -29,8 +30,16 @@ template <int D> void unpackDeviceState(const PinnedState& h, ParticleSet<D>& ps
         const std::size_t i = h.slot[k] & kSlotIndexMask;
         const float4 a = h.A[k], b = h.B[k];
         const float xa[3] = {a.x, a.y, a.z}, va[3] = {b.x, b.y, b.z};
+        float la[3] = {0, 0, 0};
+        if (h.lo) {
+            const PosLo<D> l = static_cast<const PosLo<D>*>(h.lo)[k];
+            la[0] = l.x;
+            la[1] = l.y;
+            if constexpr (D == 3)
+                la[2] = l.z;
+        }
         for (int d = 0; d < D; ++d) {
-            ps.x[d][i] = xa[d];
+            ps.x[d][i] = double(xa[d]) + double(la[d]);
             ps.v[d][i] = va[d];
         }
         ps.rho[i] = a.w;

@@ -5,6 +5,7 @@
 #include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/ForceVariants.cuh"
+#include "core/CompensatedSum.hpp"
 #include "physics/Integrators.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cfloat>
@@ -293,34 +294,60 @@ template <int D> __global__ void kPredictPC(DeviceView<D> v) {
     storeState(v, i, boundary ? boundaryDensityOnly(s0, s, v.prm.eos.rho0) : s, false);
 }
 
+// The integrator updates are affine in the position with unit slope, so called at x = 0 they return the
+// displacement alone, which is then added to hi + lo without rounding it away (core/CompensatedSum.hpp).
+template <int D>
+__device__ __forceinline__ Kinematics<D, float> positionedAt(const Kinematics<D, float>& s, Vec<D, float> x) {
+    return {x, s.v, s.rho, s.e};
+}
+
+// The final position of a step: x0 + dx, compensated when the engine keeps the low parts.
+template <int D>
+__device__ __forceinline__ Vec<D, float> advancePosition(const DeviceView<D>& v, int i, const Vec<D, float>& x0,
+                                                         const Vec<D, float>& dx) {
+    if (!v.xlo)
+        return x0 + dx;
+    Vec<D, float> lo = loadLo<D>(v.xlo[i]);
+    const Vec<D, float> x = compensatedAdd(x0, lo, dx);
+    v.xlo[i] = packLo<D>(lo);
+    return x;
+}
+
 template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     SPH_FLUID_THREAD
     float4 a0 = v.A0[i], v0 = v.V0[i];
-    Kinematics<D, float> s0{xyz<D>(a0), xyz<D>(v0), a0.w, v0.w};
+    const Kinematics<D, float> s0{xyz<D>(a0), xyz<D>(v0), a0.w, v0.w};
+    const Kinematics<D, float> s0AtOrigin = positionedAt(s0, Vec<D, float>::zero());
     const ParticleRates<D, float> r = loadRates<D>(v.Ra[i], v.Rb[i]);
     const float4 aHalf = v.A[i], bHalf = v.B[i];
     Kinematics<D, float> s =
-        v.step.symplectic
-            ? symplecticCorrect(s0, Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f}, r, dt)
-            : pcCorrect(s0, xyz<D>(bHalf), r, dt);
-    if (boundary) {
+        v.step.symplectic ? symplecticCorrect(s0AtOrigin,
+                                              Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f},
+                                              r, dt)
+                          : pcCorrect(s0AtOrigin, xyz<D>(bHalf), r, dt);
+    if (boundary) { // its position is s0's (boundaryDensityOnly keeps the fixed state)
         storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
         return;
     }
+    const Vec<D, float> dx = s.x;
+    s.x = advancePosition(v, i, s0.x, dx);
     storeState(v, i, s, true);
-    reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
+    reportMove(v.ctrl, sqrtf(norm2(dx)));
 }
 
 template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
-    Kinematics<D, float> s0 = loadState(v, i);
-    Kinematics<D, float> s = leapfrogDriftPredict(s0, loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
+    const Kinematics<D, float> s0 = loadState(v, i);
+    Kinematics<D, float> s =
+        leapfrogDriftPredict(positionedAt(s0, Vec<D, float>::zero()), loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
     if (boundary) {
         storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
         return;
     }
+    const Vec<D, float> dx = s.x;
+    s.x = advancePosition(v, i, s0.x, dx);
     storeState(v, i, s, false);
-    reportMove(v.ctrl, sqrtf(norm2(s.x - s0.x)));
+    reportMove(v.ctrl, sqrtf(norm2(dx)));
 }
 
 template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
