@@ -28,7 +28,8 @@ template <class T> SPH_HD SumAndError<T> twoSum(T a, T b) {
 
 // hi + lo advanced by dx: returns the new hi and leaves the new lo in lo, with hi + lo = old hi + old lo + dx
 // up to the rounding of dx + lo (an error of the order of ulp(dx), not of ulp(hi)).
-template <int D, class T> SPH_HD Vec<D, T> compensatedAdd(const Vec<D, T>& hi, Vec<D, T>& lo, const Vec<D, T>& dx) {
+template <int D, class T>
+SPH_HD Vec<D, T> compensatedAdd(const Vec<D, T>& hi, Vec<D, T>& lo, const Vec<D, T>& dx) {
     Vec<D, T> out;
     for (int k = 0; k < D; ++k) {
         const SumAndError<T> r = twoSum(hi[k], dx[k] + lo[k]);

@@ -13,8 +13,7 @@ using namespace sph;
 namespace {
 
 // Runs with SPHFOAM_COMPENSATED_POSITIONS set to `on` (read when the engine allocates, at setState).
-template <int D>
-test::EngineRun<D> runCuda(const test::LoadedCase<D>& c, long steps, bool compensated) {
+template <int D> test::EngineRun<D> runCuda(const test::LoadedCase<D>& c, long steps, bool compensated) {
     setenv("SPHFOAM_COMPENSATED_POSITIONS", compensated ? "1" : "0", 1);
     std::string log;
     auto engine = makeEngine<D>(EngineChoice::cuda, c.settings, log);
@@ -42,7 +41,8 @@ template <int D> double maxPositionError(const ParticleSet<D>& a, const Particle
 
 // A few fluid particles far apart (no neighbours, no gravity): each moves at its constant velocity, a
 // displacement of 1e-8 m a step at about 0.5 m, under half the float spacing there (3e-8 m).
-template <int D> test::LoadedCase<D> driftingParticles(const std::filesystem::path& dir, IntegratorType integ) {
+template <int D>
+test::LoadedCase<D> driftingParticles(const std::filesystem::path& dir, IntegratorType integ) {
     test::LoadedCase<D> c = test::loadCase<D>(dir);
     ParticleSet<D> ps;
     const int n = 4;
@@ -85,7 +85,8 @@ template <int D> void expectSlowDriftKept(const std::filesystem::path& dir, Inte
     // The velocities are exactly those set (no force), up to float: the drift is dt * v per step, with
     // relative error ~1e-7 from the float velocity and dt, so ~2e-12 m over 2e-5 m.
     EXPECT_LT(eComp, 1e-10);
-    EXPECT_GT(ePlain, 1e-6) << "the plain float update moved the particles: the test no longer shows the loss";
+    EXPECT_GT(ePlain, 1e-6)
+        << "the plain float update moved the particles: the test no longer shows the loss";
 }
 
 } // namespace
@@ -94,9 +95,10 @@ TEST(CudaCompensated, GetStateReturnsTheDoublePositionsOfSetState) {
     SPH_REQUIRE_GPU();
     const auto c = test::loadCase<2>(test::sourceDir() / "cases/hydrostaticTank");
     const test::EngineRun<2> comp = runCuda(c, 0, true), plain = runCuda(c, 0, false);
-    const double eComp = maxPositionError(comp.ps, c.particles), ePlain = maxPositionError(plain.ps, c.particles);
-    std::printf("[compensated] set/get round trip: max position error %.3e m compensated, %.3e m plain\n", eComp,
-                ePlain);
+    const double eComp = maxPositionError(comp.ps, c.particles),
+                 ePlain = maxPositionError(plain.ps, c.particles);
+    std::printf("[compensated] set/get round trip: max position error %.3e m compensated, %.3e m plain\n",
+                eComp, ePlain);
     // hi + float(x - hi) holds 48 of the 53 bits of x: ~1e-15 m at 1 m
     EXPECT_LT(eComp, 1e-13);
     EXPECT_GT(ePlain, 1e-10) << "the plain float positions were exact: the test no longer shows the loss";

@@ -21,7 +21,9 @@ bool compensatedPositions();
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.
 constexpr int kRankBlock = 128;
-inline int rankBlocks(long long n) { return std::max(1, int((n + kRankBlock - 1) / kRankBlock)); }
+inline int rankBlocks(long long n) {
+    return std::max(1, int((n + kRankBlock - 1) / kRankBlock));
+}
 
 template <int D> class CudaEngine final : public Engine<D> {
   public:

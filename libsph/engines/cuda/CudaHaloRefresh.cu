@@ -242,11 +242,11 @@ template <int D> ParticleSet<D> CudaEngine<D>::haloCandidates() {
         SPH_CUDA(cudaMemcpyAsync(hs_.bands, bands.data(), bands.size() * sizeof(HaloBand),
                                  cudaMemcpyHostToDevice, stream_));
         kFlagBands<<<rankBlocks(No), kRankBlock, 0, stream_>>>(No, v_.A, axis, hs_.bands, int(bands.size()),
-                                                         hs_.index, hs_.flag);
+                                                               hs_.index, hs_.flag);
         SPH_CUDA(cub::DeviceSelect::Flagged(hs_.temp, hs_.tempBytes, hs_.index, hs_.flag, hs_.selected,
                                             hs_.count, No, stream_));
         kGatherSelected<<<rankBlocks(No), kRankBlock, 0, stream_>>>(hs_.count, hs_.selected, v_.A, v_.B, v_.e,
-                                                              hs_.A, hs_.B, hs_.e);
+                                                                    hs_.A, hs_.B, hs_.e);
         SPH_CUDA_LAUNCH("halo: selection");
         SPH_CUDA(cudaMemcpyAsync(&count, hs_.count, sizeof count, cudaMemcpyDeviceToHost, stream_));
         SPH_CUDA(cudaStreamSynchronize(stream_)); // also keeps `bands` alive until its copy is done
@@ -309,8 +309,8 @@ template <int D> void CudaEngine<D>::enqueueHaloCandidatesDown() {
     const std::size_t count = haloSent_.size();
     if (!count)
         return;
-    kGatherSent<<<rankBlocks((long long)count), kRankBlock, 0, stream_>>>(int(count), hs_.selected, hs_.ownedPos,
-                                                                    v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
+    kGatherSent<<<rankBlocks((long long)count), kRankBlock, 0, stream_>>>(
+        int(count), hs_.selected, hs_.ownedPos, v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
     SPH_CUDA_LAUNCH("halo values: gather");
     SPH_CUDA(cudaMemcpyAsync(pinA_, hs_.A, count * 16, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinB_, hs_.B, count * 16, cudaMemcpyDeviceToHost, stream_));
@@ -327,8 +327,8 @@ template <int D> void CudaEngine<D>::enqueueHaloValuesUp(const ParticleSet<D>& h
         SPH_CUDA(cudaMemcpyAsync(hs_.A, pinA_, H * 16, cudaMemcpyHostToDevice, stream_));
         SPH_CUDA(cudaMemcpyAsync(hs_.B, pinB_, H * 16, cudaMemcpyHostToDevice, stream_));
         SPH_CUDA(cudaMemcpyAsync(hs_.e, pinE_, H * 4, cudaMemcpyHostToDevice, stream_));
-        kScatterHalo<D>
-            <<<rankBlocks((long long)H), kRankBlock, 0, stream_>>>(v_, int(H), hs_.haloPos, hs_.A, hs_.B, hs_.e);
+        kScatterHalo<D><<<rankBlocks((long long)H), kRankBlock, 0, stream_>>>(v_, int(H), hs_.haloPos, hs_.A,
+                                                                              hs_.B, hs_.e);
         SPH_CUDA_LAUNCH("halo values: scatter");
     }
 }
@@ -405,7 +405,8 @@ template <int D> void CudaEngine<D>::refreshHalo() {
     SPH_CUDA_LAUNCH("halo refresh");
     inSetStateOrder_ = false; // the sort reorders every entry
     enqueueSort();
-    kEntryPositions<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, nOwned_, v_.slot, hs_.ownedPos, hs_.haloPos);
+    kEntryPositions<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, nOwned_, v_.slot, hs_.ownedPos,
+                                                                hs_.haloPos);
     SPH_CUDA_LAUNCH("halo refresh: sorted positions");
     if (haloOverlap_)
         enqueueEdgeMarks(halo); // which entries the interior force pass computes until the next full refresh

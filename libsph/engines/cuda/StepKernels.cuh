@@ -2,10 +2,10 @@
 // The CUDA engine's per-step kernels: thin loops that call the shared SPH_HD physics (FluidPair,
 // BoundaryForce, Integrators). Every kernel returns at once when the device-side Control says the advance is
 // done or faulted, so a captured graph of many steps needs no host decision between steps.
+#include "core/CompensatedSum.hpp"
 #include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/ForceVariants.cuh"
-#include "core/CompensatedSum.hpp"
 #include "physics/Integrators.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cfloat>
@@ -303,8 +303,8 @@ __device__ __forceinline__ Kinematics<D, float> positionedAt(const Kinematics<D,
 
 // The final position of a step: x0 + dx, compensated when the engine keeps the low parts.
 template <int D>
-__device__ __forceinline__ Vec<D, float> advancePosition(const DeviceView<D>& v, int i, const Vec<D, float>& x0,
-                                                         const Vec<D, float>& dx) {
+__device__ __forceinline__ Vec<D, float> advancePosition(const DeviceView<D>& v, int i,
+                                                         const Vec<D, float>& x0, const Vec<D, float>& dx) {
     if (!v.xlo)
         return x0 + dx;
     Vec<D, float> lo = loadLo<D>(v.xlo[i]);
@@ -321,10 +321,10 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     const ParticleRates<D, float> r = loadRates<D>(v.Ra[i], v.Rb[i]);
     const float4 aHalf = v.A[i], bHalf = v.B[i];
     Kinematics<D, float> s =
-        v.step.symplectic ? symplecticCorrect(s0AtOrigin,
-                                              Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f},
-                                              r, dt)
-                          : pcCorrect(s0AtOrigin, xyz<D>(bHalf), r, dt);
+        v.step.symplectic
+            ? symplecticCorrect(s0AtOrigin, Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f},
+                                r, dt)
+            : pcCorrect(s0AtOrigin, xyz<D>(bHalf), r, dt);
     if (boundary) { // its position is s0's (boundaryDensityOnly keeps the fixed state)
         storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
         return;
@@ -338,8 +338,8 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
 template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
     const Kinematics<D, float> s0 = loadState(v, i);
-    Kinematics<D, float> s =
-        leapfrogDriftPredict(positionedAt(s0, Vec<D, float>::zero()), loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
+    Kinematics<D, float> s = leapfrogDriftPredict(positionedAt(s0, Vec<D, float>::zero()),
+                                                  loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
     if (boundary) {
         storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
         return;
