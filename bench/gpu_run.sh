@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets skin diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -171,6 +171,15 @@ if has targets; then
     echo "2D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
+fi
+if has skin; then
+  log skin
+  # The Verlet skin (a fraction of the kernel radius) at the target sizes: fewer sorts and list builds
+  # against more candidates per particle (bench/NOTES.md v16).
+  for sk in ${SKINS:-0.05 0.1 0.2 0.3}; do
+    echo "2D skin $sk: $($B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -skin $sk -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D skin $sk: $($B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -skin $sk -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/skin.log"
 fi
 if has diag; then
   log diag

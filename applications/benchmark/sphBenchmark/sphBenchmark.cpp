@@ -91,6 +91,10 @@ template <int D> void scaling(const CommandLine& cmd) {
     if (diffusion == "none") ddt = DensityDiffusionType::none;
     else if (diffusion == "molteni2009") ddt = DensityDiffusionType::molteni2009;
     else if (diffusion != "fourtakas2019") throw Error("sphBenchmark: -diffusion must be none, molteni2009 or fourtakas2019");
+    // The CUDA engine's Verlet skin, a fraction of the kernel radius (an engine setting, not physics: the same
+    // results for any skin, bench/NOTES.md v16); default that of system/sphSchemes.
+    const double skin = std::stod(cmd.get("-skin", fmt::format("{}", EngineSettings<D>{}.verletSkin)));
+    if (!(skin >= 0 && skin <= 1)) throw Error("sphBenchmark: -skin must be in [0, 1] (a fraction of the kernel radius)");
     fmt::print("Scaling {}D, DualSPHysics settings (Wendland C2, h = {} dx, density diffusion {} delta 0.1, leapfrog: "
                "one force evaluation per step), engine {}\n",
                D, D == 2 ? "sqrt(2)" : "sqrt(3)", diffusion, withCpu ? "cpu" : "cuda");
@@ -101,6 +105,7 @@ template <int D> void scaling(const CommandLine& cmd) {
         BenchmarkCase<D> c = makeDamBreakBenchmark<D>(dx);
         c.settings.params.densityDiffusion = ddt;
         c.settings.params.delta = 0.1;
+        c.settings.verletSkin = skin;
         const std::size_t n = c.particles.size();
         double nb = meanNeighbours<D>(c.particles, c.settings.params.kernel.radius, std::max<std::size_t>(1, n / 20000));
         // A short probe run sizes the timed run to about `seconds` of work.
@@ -127,7 +132,8 @@ int main(int argc, char** argv) {
                          {{"-mode", "seed|scaling"}, {"-steps", "steps of the seed benchmark (250)"},
                           {"-dim", "2|3 for scaling"}, {"-dx", "comma-separated spacings (m)"},
                           {"-diffusion", "none|molteni2009|fourtakas2019 (default) for scaling"},
-                          {"-seconds", "target timed seconds per size"}},
+                          {"-seconds", "target timed seconds per size"},
+                          {"-skin", "Verlet skin of the CUDA engine, a fraction of the kernel radius (0.1)"}},
                          {{"-cpu", "scaling on the CPU engine instead of CUDA"}}};
     return runTool(argc, argv, tool, [](const CommandLine& cmd) {
         std::string mode = cmd.get("-mode", "seed");
