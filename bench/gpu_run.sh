@@ -57,9 +57,11 @@ if has racecheck; then
     echo "racecheck TPP=$tpp rc=$rc : $(grep -E 'RACECHECK SUMMARY' "$OUTDIR/racecheck-tpp$tpp.log" | tail -1) $(grep -cE 'OK \]' "$OUTDIR/racecheck-tpp$tpp.log") ok"
     ((rc == 0)) || grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/racecheck-tpp$tpp.log" | tail -8
   done
-  timeout ${RACECHECK_RESTART_S:-300} compute-sanitizer --tool racecheck --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaRestart.PredictorCorrectorAgreesWithinFloatRoundOff' > "$OUTDIR/racecheck-restart.log" 2>&1
+  # RACECHECK_RESTART_STEPS (default 40; 300 as committed took > 128 GiB of host memory at 32 lanes) and
+  # RACECHECK_RESTART_TPP (default 32: the lane groups, the kernel racecheck has work to do on)
+  SPHFOAM_TEST_RESTART_STEPS=${RACECHECK_RESTART_STEPS:-40} SPHFOAM_TPP=${RACECHECK_RESTART_TPP:-32} timeout ${RACECHECK_RESTART_S:-300} compute-sanitizer --tool racecheck --error-exitcode 9 $B/tests/sphGpuTests --gtest_filter='CudaRestart.PredictorCorrectorAgreesWithinFloatRoundOff' > "$OUTDIR/racecheck-restart.log" 2>&1
   rc=$?
-  echo "racecheck restart (default TPP) rc=$rc; free memory after: $(free -g | awk '/Mem/{print $7}') GiB"
+  echo "racecheck restart (${RACECHECK_RESTART_STEPS:-40} steps, TPP ${RACECHECK_RESTART_TPP:-32}) rc=$rc: $(grep -E 'RACECHECK SUMMARY' "$OUTDIR/racecheck-restart.log" | tail -1); free memory after: $(free -g | awk '/Mem/{print $7}') GiB"
   grep -vE "^=========     (Host Frame|at |by thread)" "$OUTDIR/racecheck-restart.log" | tail -8
   dmesg 2>/dev/null | grep -iE "killed process|out of memory" | tail -3
 fi

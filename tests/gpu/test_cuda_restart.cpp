@@ -42,7 +42,10 @@ Snapshot advance(Engine<2>& e, long steps) {
 void restartAgrees(IntegratorType integrator, const char* name) {
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
     c.settings.integrator = integrator;
-    const long n = 300, first = 137;
+    // SPHFOAM_TEST_RESTART_STEPS shortens the run for compute-sanitizer racecheck, whose host memory grows
+    // with the launches it checks (300 steps at 32 lanes took more than 128 GiB: docs/RELIABILITY.md).
+    const char* stepsEnv = std::getenv("SPHFOAM_TEST_RESTART_STEPS");
+    const long n = stepsEnv && std::atol(stepsEnv) >= 10 ? std::atol(stepsEnv) : 300, first = n * 137 / 300;
     TimeState ts0;
     ts0.deltaT = c.settings.deltaT;
     auto straightEngine = start(c, c.particles, ts0, {});
