@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets skin diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -182,6 +182,16 @@ if has skin; then
     echo "2D skin $sk: $($B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -skin $sk -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D skin $sk: $($B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -skin $sk -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/skin.log"
+fi
+if has split; then
+  log split
+  # Where a step's time goes at the 2D 5.14M target (and 3D 3.30M): duration and DRAM throughput of every
+  # kernel of a few steps after the warm-up (graph nodes profiled one by one).
+  for cfg in "2 0.000625" "3 0.003"; do set -- $cfg
+    ncu --section SpeedOfLight --launch-skip 400 --launch-count 24 $B/applications/sphBenchmark -mode scaling -dim $1 -dx $2 -seconds 0.2 > "$OUTDIR/split-$1d.txt" 2>&1
+    echo "${1}D dx $2:"
+    awk '/^  k[A-Za-z]|^  void |^  sph::/{name=$1} /Duration/{d=$NF; u=$(NF-1)} /DRAM Throughput/{print "  " name, d, u, "DRAM", $NF "%"}' "$OUTDIR/split-$1d.txt" | sort | uniq -c | head -20
+  done 2>&1 | tee "$OUTDIR/split.log"
 fi
 if has diag; then
   log diag
