@@ -166,10 +166,10 @@ if has variants; then
 fi
 if has targets; then
   log targets
-  # The four scaling targets of issue 3 at the defaults as committed (no switches), two rounds, with a round
-  # of plain float positions between them (SPHFOAM_COMPENSATED_POSITIONS=0: the cost of v16).
-  for round in 1 plain 2; do
-    c=1; [[ $round == plain ]] && c=0
+  # The four scaling targets of issue 3 at the defaults as committed, two rounds, with a round of compensated
+  # positions between them (SPHFOAM_COMPENSATED_POSITIONS=1: the cost of v16, off by default until measured).
+  for round in 1 compensated 2; do
+    c=0; [[ $round == compensated ]] && c=1
     echo "2D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"

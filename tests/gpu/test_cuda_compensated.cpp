@@ -12,7 +12,7 @@ using namespace sph;
 
 namespace {
 
-// Runs with SPHFOAM_COMPENSATED_POSITIONS set to `on` (read when the engine allocates, at setState).
+// A run with SPHFOAM_COMPENSATED_POSITIONS set to 1 or 0 (read when the engine allocates, at setState).
 template <int D> test::EngineRun<D> runCuda(const test::LoadedCase<D>& c, long steps, bool compensated) {
     setenv("SPHFOAM_COMPENSATED_POSITIONS", compensated ? "1" : "0", 1);
     std::string log;

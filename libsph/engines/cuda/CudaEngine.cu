@@ -319,11 +319,12 @@ template <int D> void CudaEngine<D>::enqueueSort() {
 // (64 registers), which applies to the benchmark's and the new cases' schemes only: measured on an H100 in
 // session 10, +0.6 to +0.8 % in 2D and +5.6 to +5.9 % in 3D against no cap (bench/NOTES.md v12). 1: no cap;
 // 10 or 12: caps for the generic kernel (v6).
-// SPHFOAM_COMPENSATED_POSITIONS=0: plain float position updates, without the low parts (the A/B test of
-// v16; bench/NOTES.md). Default on: read once per engine allocation.
+// SPHFOAM_COMPENSATED_POSITIONS=1: the float positions with their low parts (v16, bench/NOTES.md); 0 or
+// unset: the plain float update. Off by default until it has run on a GPU (written in session 11, when no
+// device call started); read at each engine allocation.
 bool compensatedPositions() {
     const char* env = std::getenv("SPHFOAM_COMPENSATED_POSITIONS");
-    return !(env && std::atoi(env) == 0);
+    return env && std::atoi(env) == 1;
 }
 
 int forceMinBlocks() { // read at each launch (graph capture): a test switches it between two engines

@@ -64,8 +64,8 @@ template <int D> struct DeviceView {
     float4* A; // x, y, z, rho
     float4* B; // vx, vy, vz, P/rho^2
     float* e;  // specific internal energy
-    // m: the positions' low parts, x = A.xyz + xlo exactly (compensated update, v16); null with
-    // SPHFOAM_COMPENSATED_POSITIONS=0 (the plain float update)
+    // m: the positions' low parts, x = A.xyz + xlo exactly (compensated update, v16); null (the plain float
+    // update) unless SPHFOAM_COMPENSATED_POSITIONS=1
     PosLo<D>* xlo;
     std::uint32_t* slot;
     float4* Ra;    // rates: dv/dt (xyz), drho/dt
