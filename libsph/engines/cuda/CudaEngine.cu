@@ -315,89 +315,12 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
-// Register cap of the one-thread force kernel (SPHFOAM_FORCE_MINBLOCKS blocks of 128 per SM). Default 8
-// (64 registers), which applies to the benchmark's and the new cases' schemes only: measured on an H100 in
-// session 10, +0.6 to +0.8 % in 2D and +5.6 to +5.9 % in 3D against no cap (bench/NOTES.md v12). 1: no cap;
-// 10 or 12: caps for the generic kernel (v6).
 // SPHFOAM_COMPENSATED_POSITIONS=1: the float positions with their low parts (v16, bench/NOTES.md); 0 or
 // unset: the plain float update. Off by default until it has run on a GPU (written in session 11, when no
 // device call started); read at each engine allocation.
 bool compensatedPositions() {
     const char* env = std::getenv("SPHFOAM_COMPENSATED_POSITIONS");
     return env && std::atoi(env) == 1;
-}
-
-int forceMinBlocks() { // read at each launch (graph capture): a test switches it between two engines
-    const char* env = std::getenv("SPHFOAM_FORCE_MINBLOCKS");
-    const int b = env ? std::atoi(env) : 8;
-    return b == 8 || b == 10 || b == 12 ? b : 1;
-}
-
-// SPHFOAM_FORCE_GENERIC=1: always the generic force kernel (the A/B test of the compile-time variants).
-bool forceGenericOnly() {
-    static const bool generic = [] {
-        const char* env = std::getenv("SPHFOAM_FORCE_GENERIC");
-        return env && std::atoi(env) == 1;
-    }();
-    return generic;
-}
-
-// Launches the force kernel of TPP lanes per particle (1: one thread per particle).
-template <int D, int TPP> struct ForceLaunch {
-    static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce,
-                    int onlyIf) {
-        if constexpr (TPP == 1) {
-            const auto& p = v.prm;
-            const bool generic = forceGenericOnly();
-            const int minBlocks = forceMinBlocks();
-            if (minBlocks == 10)
-                kForceThread<D, 10><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (minBlocks == 12)
-                kForceThread<D, 12><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && minBlocks == 8 && BenchScheme::matches(p))
-                kForceThread<D, 8, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && minBlocks == 8 && DbcScheme::matches(p))
-                kForceThread<D, 8, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && BenchScheme::matches(p))
-                kForceThread<D, 1, BenchScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && BenchNoDiffusionScheme::matches(p))
-                kForceThread<D, 1, BenchNoDiffusionScheme>
-                    <<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && DbcScheme::matches(p))
-                kForceThread<D, 1, DbcScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else if (!generic && SeedScheme::matches(p))
-                kForceThread<D, 1, SeedScheme><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-            else
-                kForceThread<D, 1><<<blocks(n), kBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-        } else
-            kForce<D, TPP><<<blocks((long long)n * TPP), kForceBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-    }
-};
-
-template <int D>
-void CudaEngine<D>::enqueueForce(float4* a, float4* b, int reduceDt, int onlyIfRatesInvalid, int pass) {
-    DeviceView<D> view = v_;
-    view.forcePass = pass;
-    view.edge = pass >= 0 ? hs_.edge : nullptr;
-    const DeviceView<D>& v = view;
-    switch (threadsPerParticle_) {
-    case 1:
-        ForceLaunch<D, 1>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
-        break;
-    case 4:
-        ForceLaunch<D, 4>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
-        break;
-    case 8:
-        ForceLaunch<D, 8>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
-        break;
-    case 16:
-        ForceLaunch<D, 16>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
-        break;
-    default:
-        ForceLaunch<D, 32>::run(n_, stream_, v, a, b, reduceDt, onlyIfRatesInvalid);
-        break;
-    }
-    SPH_CUDA_LAUNCH("force");
 }
 
 template <int D> void CudaEngine<D>::enqueueStep() {
