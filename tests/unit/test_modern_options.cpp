@@ -1,13 +1,14 @@
-// The options beside Monaghan 1994 (issue 4): density diffusion (Molteni & Colagrossi 2009, Fourtakas et al.
-// 2019), laminar viscosity (Lo & Shao 2002 / Morris et al. 1997), the symplectic integrator (Crespo et al.
-// 2015) and dynamic boundary particles (Crespo et al. 2007). Each term on a hand-placed pair (symmetry), on a uniform or hydrostatic field (zero), on an isolated
-// blob run by the CPU engine (conservation), and the dictionary keys that select them.
+// The options beside Monaghan 1994 (issue 4), term by term: density diffusion (Molteni & Colagrossi 2009,
+// Fourtakas et al. 2019) and laminar viscosity (Lo & Shao 2002 / Morris et al. 1997), each on a hand-placed
+// pair (symmetry), on a uniform or hydrostatic field (zero) and on a random cloud (conservation). The
+// symplectic integrator, dynamic boundary particles and the dictionary keys: test_modern_options_runs.cpp.
 #include "case/CaseReaders.hpp"
 #include "case/PhysicsOptions.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 #include "physics/Integrators.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include "test_dictionaries_support.hpp"
+#include "test_modern_options_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,43 +19,9 @@
 #include <vector>
 
 using namespace sph;
+using namespace sph::modern_options_test;
 
 namespace {
-
-constexpr double kRho0 = 1000;
-
-std::string sci(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
-template <int D> SphParams<D, double> params(double dx = 0.1) {
-    const double h = 1.3 * dx;
-    SphParams<D, double> p;
-    p.kernel = makeKernelParams<D, double>(KernelType::gaussian, h);
-    p.eos.rho0 = kRho0;
-    p.eos.gamma = 7;
-    p.eos.c0 = 30;
-    p.eos.B = p.eos.rho0 * p.eos.c0 * p.eos.c0 / p.eos.gamma;
-    p.alpha = 0.3;
-    p.beta = 0.5;
-    p.eta2 = 0.01 * h * h;
-    p.xsphEps = 0.5;
-    p.lj = {5 * 9.81 * 1.0, 12, 4, dx};
-    p.g = Vec<D, double>::zero();
-    return p;
-}
-
-template <int D> ParticleRates<D, double> pairRates(const SphParams<D, double>& p, const FluidState<D, double>& a,
-                                                    const FluidState<D, double>& b) {
-    auto r = ParticleRates<D, double>::zero();
-    accumulateNeighbour(p, a, b, false, r);
-    return r;
-}
-
-Vec<2, double> v2(double x, double y) { return {{x, y}}; }
-Vec<3, double> v3(double x, double y, double z) { return {{x, y, z}}; }
 
 // The density-diffusion part of i's rate from j alone: the rate with the option minus the rate without.
 template <int D>
@@ -82,18 +49,21 @@ TEST(ModernOptions, DensityDiffusionPairAntisymmetric) {
         double worst = 0;
         for (int n = 0; n < 300; ++n) {
             const double m = 1.0; // equal masses
-            // at rest, so that the continuity term of Monaghan 1994 is exactly zero and only the diffusion acts
+            // at rest, so that the continuity term of Monaghan 1994 is exactly zero and only the diffusion
+            // acts
             const auto a = makeFluidState(p, v3(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), v3(0, 0, 0),
                                           kRho0 + 20 * u(rng), m);
             const auto b = makeFluidState(p, v3(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), v3(0, 0, 0),
                                           kRho0 + 20 * u(rng), m);
             const double di = diffusionOnly(p, t, a, b), dj = diffusionOnly(p, t, b, a);
-            if (di == 0) continue;
+            if (di == 0)
+                continue;
             ++interacting;
             // the denser particle loses density, the lighter gains
             EXPECT_EQ(di > 0, b.rho > a.rho);
             const double lhs = m / a.rho * di, rhs = -m / b.rho * dj;
-            // round-off of rho_j - rho_i (and of rho(P(rho_i)) for Fourtakas) is relative to rho, not to the difference
+            // round-off of rho_j - rho_i (and of rho(P(rho_i)) for Fourtakas) is relative to rho, not to the
+            // difference
             const double rel = 1e-13 * std::max(1.0, kRho0 / std::abs(b.rho - a.rho));
             EXPECT_NEAR(lhs, rhs, rel * std::abs(lhs));
             worst = std::max(worst, std::abs(lhs - rhs) / std::abs(lhs));
@@ -130,7 +100,8 @@ ParticleRates<2, double> centreRates(const SphParams<2, double>& p, double dx, R
     auto r = ParticleRates<2, double>::zero();
     for (int i = -k; i <= k; ++i)
         for (int j = -k; j <= k; ++j) {
-            if (i == 0 && j == 0) continue;
+            if (i == 0 && j == 0)
+                continue;
             const double x = i * dx, y = j * dx;
             accumulateNeighbour(p, si, makeFluidState(p, v2(x, y), vAt(x, y), rhoAt(y), m), false, r);
         }
@@ -145,9 +116,13 @@ TEST(ModernOptions, MolteniZeroOnUniformDensity) {
     auto still = [](double, double) { return v2(0, 0); };
     for (double rho : {kRho0, 1003.7}) {
         p.densityDiffusion = DensityDiffusionType::none;
-        const double base = centreRates(p, dx, [&](double) { return rho; }, still).drhodt;
+        const double base = centreRates(
+                                p, dx, [&](double) { return rho; }, still)
+                                .drhodt;
         p.densityDiffusion = DensityDiffusionType::molteni2009;
-        const double with = centreRates(p, dx, [&](double) { return rho; }, still).drhodt;
+        const double with = centreRates(
+                                p, dx, [&](double) { return rho; }, still)
+                                .drhodt;
         EXPECT_EQ(with, base);
     }
 }
@@ -160,7 +135,9 @@ TEST(ModernOptions, FourtakasZeroOnHydrostaticProfile) {
     p.g = v2(0, -9.81);
     auto still = [](double, double) { return v2(0, 0); };
     for (double y0 : {H - 0.5, 1.0, 0.3}) { // centre particle depth: near the surface, mid, deep
-        auto rho = [&](double y) { return taitDensity(p.eos, hydrostaticPressure(p.eos.rho0, 9.81, H - (y0 + y))); };
+        auto rho = [&](double y) {
+            return taitDensity(p.eos, hydrostaticPressure(p.eos.rho0, 9.81, H - (y0 + y)));
+        };
         auto run = [&](DensityDiffusionType t) {
             p.densityDiffusion = t;
             return centreRates(p, dx, rho, still).drhodt;
@@ -190,7 +167,8 @@ TEST(ModernOptions, DensityDiffusionConservesVolumeWeightedSum) {
     for (int i = 0; i < n; ++i) {
         auto r = ParticleRates<2, double>::zero();
         for (int j = 0; j < n; ++j)
-            if (j != i) accumulateNeighbour(p, s[i], s[j], false, r);
+            if (j != i)
+                accumulateNeighbour(p, s[i], s[j], false, r);
         sum += s[i].m / s[i].rho * r.drhodt; // v = 0: only diffusion
         scale += std::abs(s[i].m / s[i].rho * r.drhodt);
     }
@@ -212,12 +190,14 @@ TEST(ModernOptions, LaminarPairEqualOppositeAndMatchesFormula) {
     const auto a = makeFluidState(p, v2(0, 0), v2(0.3, -0.1), rhoI, mi);
     const auto b = makeFluidState(p, v2(0.06, 0.03), v2(-0.2, 0.4), rhoJ, mj); // approaching
     const auto ri = pairRates(p, a, b), rj = pairRates(p, b, a);
-    for (int k = 0; k < 2; ++k) EXPECT_NEAR(mi * ri.dvdt[k], -mj * rj.dvdt[k], 1e-15);
+    for (int k = 0; k < 2; ++k)
+        EXPECT_NEAR(mi * ri.dvdt[k], -mj * rj.dvdt[k], 1e-15);
     const Vec<2, double> vij = a.v - b.v, rij = a.x - b.x;
     EXPECT_LT(dot(ri.dvdt, vij), 0);
     const double r2 = norm2(rij), F = evalKernel(p.kernel, r2).F;
     const double coef = mj * 4 * p.nu0 * F * r2 / ((rhoI + rhoJ) * (r2 + p.eta2));
-    for (int k = 0; k < 2; ++k) EXPECT_NEAR(ri.dvdt[k], coef * vij[k], 1e-14 * std::abs(coef));
+    for (int k = 0; k < 2; ++k)
+        EXPECT_NEAR(ri.dvdt[k], coef * vij[k], 1e-14 * std::abs(coef));
     const double work = mi * dot(a.v, ri.dvdt) + mj * dot(b.v, rj.dvdt);
     EXPECT_LT(work, 0);
     EXPECT_NEAR(work + mi * ri.dedt + mj * rj.dedt, 0, 1e-14 * std::abs(work));
@@ -232,12 +212,14 @@ TEST(ModernOptions, LaminarZeroOnUniformVelocity) {
     auto p = params<2>();
     p.viscosity = ViscosityModel::laminar;
     p.nu0 = 1e-2;
-    const auto r = centreRates(p, 0.1, [](double) { return kRho0; }, [](double, double) { return v2(0.7, -0.3); });
+    const auto r = centreRates(
+        p, 0.1, [](double) { return kRho0; }, [](double, double) { return v2(0.7, -0.3); });
     EXPECT_EQ(r.dvdt[0], 0);
     EXPECT_EQ(r.dvdt[1], 0);
     EXPECT_EQ(r.dedt, 0);
     // and a shear profile is felt
-    const auto s = centreRates(p, 0.1, [](double) { return kRho0; }, [](double x, double y) { return v2(y * y, 0 * x); });
+    const auto s = centreRates(
+        p, 0.1, [](double) { return kRho0; }, [](double x, double y) { return v2(y * y, 0 * x); });
     EXPECT_NE(s.dvdt[0], 0);
 }
 
@@ -250,379 +232,4 @@ TEST(ModernOptions, LaminarStableDt) {
     EXPECT_DOUBLE_EQ(particleStableDt(p, 30.0, v2(0, 0), 0.0), 0.125 * h * h / p.nu0);
     p.nu0 = 1e-6;
     EXPECT_DOUBLE_EQ(particleStableDt(p, 30.0, v2(0, 0), 0.0), h / 30.0);
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// Symplectic integrator
-
-// Constant rates: the position is exact, x_n + dt v_n + dt^2/2 a; the density update is
-// rho_n (2 - eps)/(2 + eps), eps = -D dt / rho_{n+1/2}.
-TEST(ModernOptions, SymplecticUpdatesClosedForm) {
-    Kinematics<2, double> s0{v2(1, 2), v2(0.5, -1), 1000, 3};
-    auto r = ParticleRates<2, double>::zero();
-    r.dvdt = v2(0, -9.81);
-    r.drhodt = 40;
-    r.dedt = 2;
-    const double dt = 1e-3;
-    const auto half = symplecticPredict(s0, r, dt);
-    EXPECT_DOUBLE_EQ(half.x[0], 1 + 0.5 * dt * 0.5);
-    EXPECT_DOUBLE_EQ(half.v[1], -1 - 0.5 * dt * 9.81);
-    EXPECT_DOUBLE_EQ(half.rho, 1000 + 0.5 * dt * 40);
-    const auto s1 = symplecticCorrect(s0, half, r, dt);
-    EXPECT_NEAR(s1.x[1], 2 - dt - 0.5 * dt * dt * 9.81, 1e-15);
-    EXPECT_NEAR(s1.v[1], -1 - dt * 9.81, 1e-15);
-    const double eps = -40 / half.rho * dt;
-    EXPECT_DOUBLE_EQ(s1.rho, 1000 * (2 - eps) / (2 + eps));
-    EXPECT_NEAR(s1.rho, 1000 + dt * 40, 1e-3 * dt * 40); // agrees with the Euler update to O(dt^2)
-    EXPECT_DOUBLE_EQ(s1.e, 3 + dt * 2);
-}
-
-namespace {
-
-// A fluid-only blob as in test_cpu_engine.cpp: lattice, drift plus random velocity, small density noise.
-template <int D> ParticleSet<D> blob(int n, double dx, double perturbation, unsigned seed) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const double drift[3] = {0.3, -0.2, 0.1};
-    ParticleSet<D> ps;
-    const int nz = D == 3 ? n : 1;
-    for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const std::size_t p = ps.size();
-                ps.resize(p + 1);
-                const int idx[3] = {i, j, k};
-                for (int a = 0; a < D; ++a) {
-                    ps.x[a][p] = (idx[a] + 0.5) * dx + 0.05 * dx * u(rng);
-                    ps.v[a][p] = drift[a] + perturbation * u(rng);
-                }
-                ps.rho[p] = kRho0 * (1 + 0.002 * u(rng));
-                ps.e[p] = 0;
-                ps.m[p] = kRho0 * std::pow(dx, D);
-                ps.kind[p] = ParticleKind::fluid;
-                ps.id[p] = std::int64_t(p);
-            }
-    return ps;
-}
-
-template <int D> EngineSettings<D> blobSettings(int n, double dx, IntegratorType integrator) {
-    EngineSettings<D> s;
-    const double h = 1.3 * dx;
-    auto& p = s.params;
-    p.kernel = makeKernelParams<D, double>(KernelType::gaussian, h);
-    p.eos.rho0 = kRho0;
-    p.eos.gamma = 7;
-    p.eos.c0 = 20;
-    p.eos.B = kRho0 * p.eos.c0 * p.eos.c0 / p.eos.gamma;
-    p.alpha = 0.05;
-    p.beta = 0.1;
-    p.eta2 = 0.01 * h * h;
-    p.xsphEps = 0.5;
-    p.lj = {5 * 9.81 * n * dx, 12, 4, dx};
-    p.g = Vec<D, double>::zero();
-    s.integrator = integrator;
-    s.adjustTimeStep = true;
-    s.maxCo = 0.2;
-    s.deltaT = 1e-4;
-    s.meta.dimension = D;
-    s.meta.dx = dx;
-    for (int a = 0; a < D; ++a) {
-        s.meta.domainMin[a] = -0.5 * n * dx;
-        s.meta.domainMax[a] = 1.5 * n * dx;
-    }
-    return s;
-}
-
-template <int D> double sumMassSpeed(const ParticleSet<D>& ps) {
-    double s = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        double v2s = 0;
-        for (int a = 0; a < D; ++a) v2s += ps.v[a][i] * ps.v[a][i];
-        s += ps.m[i] * std::sqrt(v2s);
-    }
-    return s;
-}
-
-struct BlobRun {
-    ParticleSet<2> ps;
-    double momentumDrift = 0; // max over axes of |P1 - P0| / sum m |v|
-    bool massExact = false;
-};
-
-BlobRun runBlob(const EngineSettings<2>& s, int n, double dx, int steps) {
-    const auto ps0 = blob<2>(n, dx, 0.5, 19);
-    CpuEngine<2> eng(s);
-    eng.setState(ps0, TimeState{});
-    const Diagnostics d0 = eng.diagnostics();
-    const AdvanceResult res = eng.advance(1e9, steps);
-    EXPECT_FALSE(res.fault) << res.faultMessage;
-    EXPECT_EQ(res.steps, steps);
-    BlobRun out;
-    TimeState ts;
-    eng.getState(out.ps, ts);
-    const Diagnostics d1 = eng.diagnostics();
-    const double scale = std::max(sumMassSpeed(ps0), sumMassSpeed(out.ps));
-    for (int a = 0; a < 2; ++a)
-        out.momentumDrift = std::max(out.momentumDrift, std::abs(d1.momentum[a] - d0.momentum[a]) / scale);
-    out.massExact = d1.fluidMass == d0.fluidMass && out.ps.size() == ps0.size();
-    return out;
-}
-
-double maxDiff(const std::vector<double>& a, const std::vector<double>& b) {
-    double m = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
-    return m;
-}
-
-} // namespace
-
-// Each option on an isolated blob run by the CPU engine: the mass is kept exactly, the momentum to round-off,
-// and the option really changed the run.
-TEST(ModernOptions, IsolatedBlobConservesWithEachOption) {
-    const int n = 14, steps = 40;
-    const double dx = 0.05;
-    const auto ref = runBlob(blobSettings<2>(n, dx, IntegratorType::predictorCorrector), n, dx, steps);
-    struct Option {
-        const char* name;
-        DensityDiffusionType dd;
-        ViscosityModel visc;
-        IntegratorType integ;
-    };
-    const Option options[] = {
-        {"molteni2009", DensityDiffusionType::molteni2009, ViscosityModel::artificial, IntegratorType::predictorCorrector},
-        {"fourtakas2019", DensityDiffusionType::fourtakas2019, ViscosityModel::artificial, IntegratorType::predictorCorrector},
-        {"laminar", DensityDiffusionType::none, ViscosityModel::laminar, IntegratorType::predictorCorrector},
-        {"symplectic", DensityDiffusionType::none, ViscosityModel::artificial, IntegratorType::symplectic},
-        {"all", DensityDiffusionType::fourtakas2019, ViscosityModel::laminar, IntegratorType::symplectic},
-    };
-    for (const auto& o : options) {
-        SCOPED_TRACE(o.name);
-        auto s = blobSettings<2>(n, dx, o.integ);
-        s.params.densityDiffusion = o.dd;
-        s.params.delta = 0.1;
-        s.params.viscosity = o.visc;
-        s.params.nu0 = 1e-3;
-        const auto run = runBlob(s, n, dx, steps);
-        EXPECT_TRUE(run.massExact);
-        EXPECT_LT(run.momentumDrift, 1e-12);
-        EXPECT_GT(maxDiff(run.ps.rho, ref.ps.rho) + maxDiff(run.ps.v[0], ref.ps.v[0]), 1e-6); // it acted
-        RecordProperty(std::string("momentumDrift_") + o.name, sci(run.momentumDrift));
-        RecordProperty(std::string("maxRhoChangeVsMonaghan_") + o.name, sci(maxDiff(run.ps.rho, ref.ps.rho)));
-    }
-}
-
-// The symplectic scheme on a small blob over many steps: stable (no fault, bounded density), momentum kept,
-// and close to the predictor-corrector (both second order).
-TEST(ModernOptions, SymplecticStableOnSmallBlob) {
-    const int n = 10, steps = 300;
-    const double dx = 0.05;
-    const auto sym = runBlob(blobSettings<2>(n, dx, IntegratorType::symplectic), n, dx, steps);
-    const auto pc = runBlob(blobSettings<2>(n, dx, IntegratorType::predictorCorrector), n, dx, steps);
-    EXPECT_LT(sym.momentumDrift, 1e-12);
-    double rhoMin = 1e30, rhoMax = 0;
-    for (double r : sym.ps.rho) rhoMin = std::min(rhoMin, r), rhoMax = std::max(rhoMax, r);
-    EXPECT_GT(rhoMin, 0.9 * kRho0);
-    EXPECT_LT(rhoMax, 1.1 * kRho0);
-    RecordProperty("momentumDrift", sci(sym.momentumDrift));
-    RecordProperty("rhoRange", sci(rhoMin) + ".." + sci(rhoMax));
-    RecordProperty("maxRhoDiffVsPC", sci(maxDiff(sym.ps.rho, pc.ps.rho)));
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// Dynamic boundary particles (DBC, Crespo et al. 2007)
-
-// A dynamic boundary neighbour acts on a fluid particle exactly as a fluid particle at rest with its density
-// would, less the fluid-only XSPH and density diffusion; a denser boundary pushes the fluid away.
-TEST(ModernOptions, DbcBoundaryActsAsFluidWithoutXsphOrDiffusion) {
-    auto p = params<2>();
-    p.boundary = BoundaryType::dynamic;
-    p.densityDiffusion = DensityDiffusionType::molteni2009;
-    const auto fi = makeFluidState(p, v2(0, 0), v2(0.2, -0.4), kRho0 + 1, 10.0);
-    const auto bj = makeFluidState(p, v2(0.09, -0.06), v2(0, 0), kRho0 + 8, 10.0); // |r| > r0 = dx
-    auto rb = ParticleRates<2, double>::zero();
-    accumulateNeighbour(p, fi, bj, true, rb);
-    auto pf = p;
-    pf.xsphEps = 0;
-    pf.densityDiffusion = DensityDiffusionType::none;
-    const auto rf = pairRates(pf, fi, bj); // the same neighbour as a fluid particle
-    for (int k = 0; k < 2; ++k) EXPECT_EQ(rb.dvdt[k], rf.dvdt[k]);
-    EXPECT_EQ(rb.drhodt, rf.drhodt);
-    EXPECT_EQ(rb.dedt, rf.dedt);
-    EXPECT_EQ(rb.xsph[0], 0);
-    EXPECT_GT(dot(rb.dvdt, fi.x - bj.x), 0); // repelled
-    // Lennard-Jones boundaries (the default) do not act at this distance (> r0)
-    auto pl = params<2>();
-    auto rl = ParticleRates<2, double>::zero();
-    accumulateNeighbour(pl, fi, bj, true, rl);
-    EXPECT_EQ(rl.dvdt[0], 0);
-    EXPECT_EQ(rl.drhodt, 0);
-}
-
-// The boundary particle's density rate: continuity over fluid neighbours only.
-TEST(ModernOptions, DbcBoundaryDensityRate) {
-    auto p = params<2>();
-    p.boundary = BoundaryType::dynamic;
-    const auto bi = makeFluidState(p, v2(0, 0), v2(0, 0), kRho0, 10.0);
-    const auto fj = makeFluidState(p, v2(0, 0.07), v2(0, -0.5), kRho0, 10.0); // falling onto it
-    auto r = ParticleRates<2, double>::zero();
-    accumulateBoundaryDensity(p, bi, fj, false, r);
-    const double F = evalKernel(p.kernel, 0.07 * 0.07).F;
-    EXPECT_DOUBLE_EQ(r.drhodt, 10.0 * F * (0.0 - 0.07) * (0.0 - (-0.5)));
-    EXPECT_GT(r.drhodt, 0); // compressed
-    auto rb = ParticleRates<2, double>::zero();
-    accumulateBoundaryDensity(p, bi, fj, true, rb); // boundary-boundary: nothing
-    EXPECT_EQ(rb.drhodt, 0);
-}
-
-namespace {
-// A block of fluid (nx by ny, spacing dx, hydrostatic density) resting on a floor of `layers` rows of boundary
-// particles whose top row is at y = 0; the block's lowest row is at y = dx.
-ParticleSet<2> blockOnFloor(int nx, int ny, int layers, double dx, const TaitParams<double>& eos, double g) {
-    ParticleSet<2> ps;
-    auto add = [&](double x, double y, double rho, ParticleKind kind) {
-        const std::size_t i = ps.size();
-        ps.resize(i + 1);
-        ps.x[0][i] = x;
-        ps.x[1][i] = y;
-        ps.v[0][i] = ps.v[1][i] = 0;
-        ps.rho[i] = rho;
-        ps.e[i] = 0;
-        ps.m[i] = kRho0 * dx * dx;
-        ps.kind[i] = kind;
-        ps.id[i] = std::int64_t(i);
-    };
-    const double H = ny * dx + 0.5 * dx;
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-            const double y = (j + 1) * dx;
-            add(i * dx, y, taitDensity(eos, hydrostaticPressure(eos.rho0, g, H - y)), ParticleKind::fluid);
-        }
-    for (int l = 0; l < layers; ++l)
-        for (int i = -6; i < nx + 6; ++i) add(i * dx, -l * dx, eos.rho0, ParticleKind::boundary);
-    return ps;
-}
-} // namespace
-
-// A block resting on a DBC floor under gravity, with each integrator: the floor particles never move, their
-// density rises under the load (never below rho0), and they hold the fluid up (free fall over this time would
-// take the lowest row 1.7 spacings down, through the floor's top row).
-TEST(ModernOptions, DbcFloorHoldsFluidBlock) {
-    const int nx = 10, ny = 8, layers = 4, steps = 300;
-    const double dx = 0.05, g = 9.81;
-    for (auto integ : {IntegratorType::predictorCorrector, IntegratorType::leapfrog, IntegratorType::symplectic}) {
-        SCOPED_TRACE("integrator " + std::to_string(int(integ)));
-        auto s = blobSettings<2>(nx, dx, integ);
-        s.params.eos.c0 = std::sqrt(200 * g * ny * dx);
-        s.params.eos.B = kRho0 * s.params.eos.c0 * s.params.eos.c0 / s.params.eos.gamma;
-        s.params.g = v2(0, -g);
-        s.params.boundary = BoundaryType::dynamic;
-        s.meta.domainMin = {-0.6, -0.4, 0};
-        s.meta.domainMax = {1.1, 1.0, 0};
-        const auto ps0 = blockOnFloor(nx, ny, layers, dx, s.params.eos, g);
-        CpuEngine<2> eng(s);
-        eng.setState(ps0, TimeState{});
-        const Diagnostics d0 = eng.diagnostics();
-        const AdvanceResult res = eng.advance(1e9, steps);
-        ASSERT_FALSE(res.fault) << res.faultMessage;
-        ASSERT_EQ(res.steps, steps);
-        ParticleSet<2> ps;
-        TimeState ts;
-        eng.getState(ps, ts);
-        EXPECT_EQ(eng.diagnostics().fluidMass, d0.fluidMass);
-        double minFluidY = 1e30, maxBoundRho = 0, minBoundRho = 1e30;
-        bool fixed = true;
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] == ParticleKind::fluid) {
-                minFluidY = std::min(minFluidY, ps.x[1][i]);
-                continue;
-            }
-            for (int a = 0; a < 2; ++a) fixed = fixed && ps.x[a][i] == ps0.x[a][i] && ps.v[a][i] == 0;
-            maxBoundRho = std::max(maxBoundRho, ps.rho[i]);
-            minBoundRho = std::min(minBoundRho, ps.rho[i]);
-        }
-        const double fall = 0.5 * g * ts.time * ts.time;
-        EXPECT_GT(fall, 1.5 * dx); // without the floor the lowest row (at y = dx) would be below y = -dx/2
-        EXPECT_TRUE(fixed);
-        EXPECT_GE(minBoundRho, kRho0);
-        EXPECT_GT(maxBoundRho, kRho0 + 1); // the floor carries the load
-        EXPECT_GT(minFluidY, 0.5 * dx);
-        const std::string tag = std::to_string(int(integ));
-        RecordProperty("time" + tag, sci(ts.time));
-        RecordProperty("minFluidYOverDx" + tag, sci(minFluidY / dx));
-        RecordProperty("maxBoundaryRho" + tag, sci(maxBoundRho));
-    }
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// Dictionary keys
-
-namespace {
-const std::string kTransport = "constant/transportProperties";
-const std::string kSchemes = "system/sphSchemes";
-} // namespace
-
-TEST(ModernOptions, DefaultsAreMonaghan1994) {
-    const auto dir = test::goodCase();
-    const SphSchemes s = readSphSchemes(dir);
-    EXPECT_EQ(s.densityDiffusion, DensityDiffusionType::none);
-    EXPECT_DOUBLE_EQ(s.densityDiffusionDelta, 0.1);
-    EXPECT_EQ(s.boundaryType, BoundaryType::lennardJones);
-    const TransportProperties t = readTransportProperties(dir);
-    EXPECT_EQ(t.viscosityModel, ViscosityModel::artificial);
-    EXPECT_DOUBLE_EQ(t.nu, 1e-6);
-    SphParams<2, double> p = params<2>();
-    EXPECT_EQ(p.densityDiffusion, DensityDiffusionType::none); // the struct's own defaults
-    EXPECT_EQ(p.viscosity, ViscosityModel::artificial);
-    EXPECT_EQ(p.boundary, BoundaryType::lennardJones);
-}
-
-TEST(ModernOptions, ReadsNewKeys) {
-    test::ScratchCase sc;
-    sc.write(kSchemes, "integrator: symplectic\ndensityDiffusion: {type: fourtakas2019, delta: 0.05}\n"
-                       "boundaryForce: {type: dynamic}\n");
-    const SphSchemes s = readSphSchemes(sc.dir());
-    EXPECT_EQ(s.integrator, IntegratorType::symplectic);
-    EXPECT_EQ(s.densityDiffusion, DensityDiffusionType::fourtakas2019);
-    EXPECT_DOUBLE_EQ(s.densityDiffusionDelta, 0.05);
-    EXPECT_EQ(s.boundaryType, BoundaryType::dynamic);
-    sc.write(kSchemes, "densityDiffusion:\n  type: molteni2009\n");
-    EXPECT_EQ(readSphSchemes(sc.dir()).densityDiffusion, DensityDiffusionType::molteni2009);
-
-    sc.append(kTransport, "viscosityModel: laminar\nnu: 1.5e-6\n");
-    const TransportProperties t = readTransportProperties(sc.dir());
-    EXPECT_EQ(t.viscosityModel, ViscosityModel::laminar);
-    EXPECT_DOUBLE_EQ(t.nu, 1.5e-6);
-
-    SphParams<2, double> p = params<2>();
-    applyPhysicsOptions(p, s, t);
-    EXPECT_EQ(p.densityDiffusion, DensityDiffusionType::fourtakas2019);
-    EXPECT_DOUBLE_EQ(p.delta, 0.05);
-    EXPECT_EQ(p.viscosity, ViscosityModel::laminar);
-    EXPECT_DOUBLE_EQ(p.nu0, 1.5e-6);
-    EXPECT_EQ(p.boundary, BoundaryType::dynamic);
-}
-
-TEST(ModernOptions, RejectsBadValues) {
-    test::ScratchCase sc;
-    sc.write(kSchemes, "densityDiffusion: {type: molteni}\n");
-    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 1, "densityDiffusion.type", "unknown value 'molteni'");
-    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 1, "densityDiffusion.type",
-                       "(allowed: none, molteni2009, fourtakas2019)");
-    sc.write(kSchemes, "densityDiffusion: {type: none, deltaa: 0.1}\n");
-    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 1, "densityDiffusion.deltaa", "unknown key");
-    sc.write(kSchemes, "densityDiffusion: {delta: 2}\n");
-    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 1, "densityDiffusion.delta", "must be");
-    sc.write(kSchemes, "integrator: verlet\n");
-    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 1, "integrator",
-                       "(allowed: predictorCorrector, leapfrog, symplectic)");
-
-    test::ScratchCase sc2;
-    sc2.append(kTransport, "viscosityModel: sps\n");
-    const int line = sc2.lineOf(kTransport, "viscosityModel");
-    EXPECT_INPUT_ERROR(readTransportProperties(sc2.dir()), kTransport, line, "viscosityModel",
-                       "(allowed: artificial, laminar)");
-    test::ScratchCase sc3;
-    sc3.append(kTransport, "nu: -1\n");
-    EXPECT_INPUT_ERROR(readTransportProperties(sc3.dir()), kTransport, sc3.lineOf(kTransport, "nu:"), "nu",
-                       "must be");
 }
