@@ -5,7 +5,8 @@
 
 namespace sph::cuda {
 
-template <int D> __device__ __forceinline__ Vec<D, float> xyz(float4 a) {
+// The first D components of a float4 row, or of a float2 in 2D (PosLo<2>).
+template <int D, class F> __device__ __forceinline__ Vec<D, float> xyz(F a) { // by value: one vector load
     Vec<D, float> r;
     r[0] = a.x;
     r[1] = a.y;
@@ -17,15 +18,7 @@ template <int D> __device__ __forceinline__ float4 pack(const Vec<D, float>& v, 
     return make_float4(v[0], v[1], D == 3 ? v[2] : 0.f, w);
 }
 
-// The low parts of the positions (PosLo), as a vector.
-template <int D> __device__ __forceinline__ Vec<D, float> loadLo(const PosLo<D>& p) {
-    Vec<D, float> r;
-    r[0] = p.x;
-    r[1] = p.y;
-    if constexpr (D == 3)
-        r[2] = p.z;
-    return r;
-}
+// The low parts of the positions (PosLo<D>) back from a vector; xyz<D> reads them.
 template <int D> __device__ __forceinline__ PosLo<D> packLo(const Vec<D, float>& v) {
     if constexpr (D == 3)
         return make_float4(v[0], v[1], v[2], 0.f);

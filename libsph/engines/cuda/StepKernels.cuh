@@ -307,7 +307,7 @@ __device__ __forceinline__ Vec<D, float> advancePosition(const DeviceView<D>& v,
                                                          const Vec<D, float>& x0, const Vec<D, float>& dx) {
     if (!v.xlo)
         return x0 + dx;
-    Vec<D, float> lo = loadLo<D>(v.xlo[i]);
+    Vec<D, float> lo = xyz<D>(v.xlo[i]);
     const Vec<D, float> x = compensatedAdd(x0, lo, dx);
     v.xlo[i] = packLo<D>(lo);
     return x;
