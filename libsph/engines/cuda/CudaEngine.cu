@@ -213,7 +213,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0}, lo[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             x[k] = float(ps.x[k][i]);
-            lo[k] = float(ps.x[k][i] - double(x[k])); // what the float cannot hold (exact: |lo| < ulp(x) / 2)
+            lo[k] = float(ps.x[k][i] - double(x[k])); // what the float cannot hold, to 24 more bits
             u[k] = float(ps.v[k][i]);
         }
         if (pinLo_) {
