@@ -13,11 +13,11 @@
 //   rho_b = rho_g + (x_b - x_g) . grad rho_g,
 // and acts on the fluid as a DBC particle of that density (NeighbourContribution.hpp), at rest.
 // A linear density field is reproduced exactly whatever the truncation of the support, as long as the matrix
-// is regular. Fallbacks (as DualSPHysics): |det A| below determinantLimit (too few or one-sided neighbours):
-// the Shepard value rho_g = sum m_j W / sum V_j W, with no gradient; sum V_j W at or below kernelSumLimit (no
-// fluid near the ghost): rho0.
-// Both engines call these functions: accumulateGhostMoments once per fluid neighbour of a ghost (in a fixed
-// order), then mdbcBoundaryDensity once per boundary particle.
+// is regular. Fallbacks (as DualSPHysics): |det A| at or below determinantLimit L (too few or one-sided
+// neighbours): the Shepard value rho_g = sum m_j W / sum V_j W, with no gradient, blended linearly into the
+// extrapolation between L and 2L (so that rho_b is continuous); sum V_j W at or below kernelSumLimit (no
+// fluid near the ghost): rho0. Both engines call these functions: accumulateGhostMoments once per fluid
+// neighbour of a ghost (in a fixed order), then mdbcBoundaryDensity once per boundary particle.
 #include "physics/Kernels.hpp"
 #include "physics/SphParams.hpp"
 
@@ -130,13 +130,20 @@ SPH_HD T mdbcBoundaryDensity(const GhostMoments<D, T>& acc, const Vec<D, T>& xg,
             a[r][c] = acc.a[r][c];
     }
     const T det = solveSmallSystem<D + 1, T>(a, b, x);
-    T rho;
-    if (fabs(det) >= p.determinantLimit) {
-        rho = x[0];
+    const T shepard = acc.b[0] / sumVW;
+    // The weight of the extrapolation rises linearly from 0 at |det| = L to 1 at |det| = 2L (our choice, not
+    // English et al.'s plain switch at L): with a switch, a round-off change of det near L (another summation
+    // order, float against double, a decomposed run) flips the wall particle between two densities that may
+    // differ by 1e-3 rho0 or more, a pressure jump the neighbouring fluid feels; the ramp makes rho_b a
+    // continuous function of the fluid around the ghost.
+    const T L = p.determinantLimit;
+    const T s = L > T(0) ? (fabs(det) - L) / L : (fabs(det) > T(0) ? T(1) : T(0));
+    T rho = shepard;
+    if (s > T(0)) { // also false for a NaN det
+        T linear = x[0];
         for (int c = 0; c < D; ++c)
-            rho += (xb[c] - xg[c]) * x[c + 1];
-    } else {
-        rho = acc.b[0] / sumVW; // Shepard
+            linear += (xb[c] - xg[c]) * x[c + 1];
+        rho = s >= T(1) ? linear : shepard + s * (linear - shepard);
     }
     // Floored at rho0 as DualSPHysics does: below rho0 the Tait pressure of the wall particle is negative and
     // would pull the fluid onto the wall at a free surface (a splash drawn to a dry wall, a film that
