@@ -1,14 +1,16 @@
 // The CPU reference engine: conservation of momentum and mass for an isolated fluid blob, energy bookkeeping,
 // determinism (run to run, across OpenMP thread counts, cell list against all pairs), landing on the target
-// time, the state capture of the write path.
+// time, the state capture of the write path, the float-state diagnostic.
 #include "../common/CaseFixture.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 #include "test_blob_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <omp.h>
 #include <random>
@@ -254,4 +256,56 @@ TEST(CpuEngine, CaptureHoldsTheStateOfItsMoment) {
     EXPECT_EQ(got.rho, now.rho);
     EXPECT_EQ(got.id, now.id);
     EXPECT_THROW(cap->collect(got), Error);
+}
+
+// SPHFOAM_CPU_FLOAT_STATE (the diagnostic that measures the CUDA engine's float storage with the reference
+// engine's double arithmetic, bench/NOTES.md): each bit rounds what it says and nothing else.
+TEST(CpuEngine, FloatStateDiagnosticRoundsWhatItSays) {
+    const ThreadCount one(1);
+    const int n = 8;
+    const double dx = 0.05;
+    const auto ps0 = blob<2>(n, dx, 0.5, 29);
+    auto runWith = [&](const char* bits) {
+        if (bits)
+            setenv("SPHFOAM_CPU_FLOAT_STATE", bits, 1);
+        CpuEngine<2> eng(blobSettings<2>(n, dx, IntegratorType::symplectic, 0.0));
+        unsetenv("SPHFOAM_CPU_FLOAT_STATE");
+        eng.setState(ps0, TimeState{});
+        EXPECT_FALSE(eng.advance(1e9, 20).fault);
+        ParticleSet<2> ps;
+        TimeState ts;
+        eng.getState(ps, ts);
+        return ps;
+    };
+    auto isFloat = [](double x) { return double(float(x)) == x; };
+    struct Count {
+        std::size_t x = 0, v = 0, rho = 0; // entries that a float holds exactly
+    };
+    auto count = [&](const ParticleSet<2>& ps) {
+        Count c;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            c.x += isFloat(ps.x[0][i]) && isFloat(ps.x[1][i]);
+            c.v += isFloat(ps.v[0][i]) && isFloat(ps.v[1][i]);
+            c.rho += isFloat(ps.rho[i]);
+        }
+        return c;
+    };
+    const std::size_t all = ps0.size();
+    const ParticleSet<2> plain = runWith(nullptr), every = runWith("7"), rho = runWith("4"),
+                         forces = runWith("8");
+    const Count p = count(plain), e = count(every), r = count(rho), f = count(forces);
+    EXPECT_LT(p.x, all / 10); // double state: hardly any entry is a float by chance
+    EXPECT_LT(p.rho, all / 10);
+    EXPECT_EQ(e.x, all);
+    EXPECT_EQ(e.v, all);
+    EXPECT_EQ(e.rho, all);
+    EXPECT_EQ(r.rho, all);
+    EXPECT_LT(r.x, all / 10);
+    EXPECT_LT(f.x, all / 10); // bit 8 rounds what the forces see, not the state
+    // ... and the forces did see other positions: the run differs from the plain one, by round-off
+    double maxDiff = 0;
+    for (std::size_t i = 0; i < all; ++i)
+        maxDiff = std::max(maxDiff, std::abs(forces.x[0][i] - plain.x[0][i]));
+    EXPECT_GT(maxDiff, 0.0);
+    EXPECT_LT(maxDiff, 1e-6 * dx);
 }

@@ -3,11 +3,24 @@
 #include "particles/DomainCheck.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 
 namespace sph {
 
-template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {}
+namespace {
+// x rounded to the nearest float. Through a volatile: g++ 12 -O3 dropped a plain double(float(x)) in the
+// OpenMP loop of evaluateRates (measured: SPHFOAM_CPU_FLOAT_STATE=8 gave the bits of the plain run).
+double roundedToFloat(double x) {
+    volatile float f = float(x);
+    return double(f);
+}
+} // namespace
+
+template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {
+    if (const char* f = std::getenv("SPHFOAM_CPU_FLOAT_STATE"))
+        floatState_ = unsigned(std::strtoul(f, nullptr, 10)) & 15u;
+}
 
 template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
     ps_ = ps;
@@ -104,6 +117,16 @@ template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, cons
     }
     p.rho[i] = k.rho;
     p.e[i] = k.e;
+    if (floatState_) [[unlikely]] {
+        for (int a = 0; a < D; ++a) {
+            if (floatState_ & 1u)
+                p.x[a][i] = roundedToFloat(k.x[a]);
+            if (floatState_ & 2u)
+                p.v[a][i] = roundedToFloat(k.v[a]);
+        }
+        if (floatState_ & 4u)
+            p.rho[i] = roundedToFloat(k.rho);
+    }
 }
 
 template <int D> void CpuEngine<D>::buildNeighbours() {
@@ -135,6 +158,10 @@ template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
         K k = load(ps_, i);
+        if (floatState_ & 8u) { // diagnostic: the forces see float positions, the state keeps double
+            for (int a = 0; a < D; ++a)
+                k.x[a] = roundedToFloat(k.x[a]);
+        }
         fluidState_[i] = makeFluidState(prm, k.x, k.v, k.rho, ps_.m[i]);
     }
     out.assign(n, R::zero());

@@ -53,11 +53,17 @@ template <int D> class CpuEngine final : public Engine<D> {
     std::vector<Vec<D, double>> ghost_; // ghost_[b] of particle mdbcBound_[b]
     std::vector<std::uint32_t> fluidCellStart_, fluidSorted_, fluidCell_;
     std::vector<std::uint32_t> ghostFluid_; // -parallel: the owned and halo fluid, in id order
-    std::vector<std::uint32_t> haloFluid_;  // -parallel: the halo fluid, sorted by id (scratch of ghostFluid_)
+    std::vector<std::uint32_t> haloFluid_; // -parallel: the halo fluid, sorted by id (scratch of ghostFluid_)
     void setupMdbc();
     void updateMdbcDensity();
     K load(const ParticleSet<D>& p, std::size_t i) const;
     void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
+    // SPHFOAM_CPU_FLOAT_STATE (a diagnostic, off by default; bench/NOTES.md "Float state on the CPU"): store
+    // rounds the state to float as the CUDA engine keeps it, bit 1 the positions, 2 the velocities, 4 the
+    // densities; bit 8: the rate evaluation sees the positions rounded to float while the state keeps them in
+    // double (the compensated CUDA update, whose forces use the high parts). So the effect of float storage
+    // alone (double arithmetic kept) can be measured here.
+    unsigned floatState_ = 0;
 
     // ps_ is the state (structure of arrays); saved_ holds the start-of-step state of the
     // predictor-corrector. Rates are per-step scratch, one struct per particle.
