@@ -292,7 +292,7 @@ TEST(CpuEngine, FloatStateDiagnosticRoundsWhatItSays) {
     };
     const std::size_t all = ps0.size();
     const ParticleSet<2> plain = runWith(nullptr), every = runWith("7"), rho = runWith("4"),
-                         forces = runWith("8");
+                         forces = runWith("8"), deviation = runWith("16");
     const Count p = count(plain), e = count(every), r = count(rho), f = count(forces);
     EXPECT_LT(p.x, all / 10); // double state: hardly any entry is a float by chance
     EXPECT_LT(p.rho, all / 10);
@@ -301,7 +301,15 @@ TEST(CpuEngine, FloatStateDiagnosticRoundsWhatItSays) {
     EXPECT_EQ(e.rho, all);
     EXPECT_EQ(r.rho, all);
     EXPECT_LT(r.x, all / 10);
-    EXPECT_LT(f.x, all / 10); // bit 8 rounds what the forces see, not the state
+    EXPECT_LT(f.x, all / 10);                         // bit 8 rounds what the forces see, not the state
+    std::size_t deviationIsFloat = 0, rhoIsFloat = 0; // bit 16: rho - rho0 is a float, rho itself is not
+    for (std::size_t i = 0; i < all; ++i) {
+        deviationIsFloat += isFloat(deviation.rho[i] - kBlobRho0);
+        rhoIsFloat += isFloat(deviation.rho[i]);
+    }
+    EXPECT_EQ(deviationIsFloat, all);
+    EXPECT_LT(rhoIsFloat, all / 10);
+    EXPECT_LT(count(deviation).x, all / 10);
     // ... and the forces did see other positions: the run differs from the plain one, by round-off
     double maxDiff = 0;
     for (std::size_t i = 0; i < all; ++i)

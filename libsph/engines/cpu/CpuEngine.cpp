@@ -19,7 +19,7 @@ double roundedToFloat(double x) {
 
 template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {
     if (const char* f = std::getenv("SPHFOAM_CPU_FLOAT_STATE"))
-        floatState_ = unsigned(std::strtoul(f, nullptr, 10)) & 15u;
+        floatState_ = unsigned(std::strtoul(f, nullptr, 10)) & 31u;
 }
 
 template <int D> void CpuEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
@@ -126,6 +126,8 @@ template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, cons
         }
         if (floatState_ & 4u)
             p.rho[i] = roundedToFloat(k.rho);
+        else if (floatState_ & 16u) // the density kept as a float deviation from rho0
+            p.rho[i] = s_.params.eos.rho0 + roundedToFloat(k.rho - s_.params.eos.rho0);
     }
 }
 
