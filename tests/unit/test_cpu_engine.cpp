@@ -100,6 +100,16 @@ template <int D> void checkMomentum(IntegratorType integrator, int n) {
     EXPECT_EQ(ps.countKind(ParticleKind::fluid), ps0.size());
 }
 
+// The state of eng after `steps` steps from ps0.
+template <int D> ParticleSet<D> stateAfter(CpuEngine<D>& eng, const ParticleSet<D>& ps0, long steps) {
+    eng.setState(ps0, TimeState{});
+    EXPECT_FALSE(eng.advance(1e9, steps).fault);
+    ParticleSet<D> ps;
+    TimeState ts;
+    eng.getState(ps, ts);
+    return ps;
+}
+
 } // namespace
 
 TEST(CpuEngine, IsolatedBlobConservesMomentumPredictorCorrector2D) {
@@ -190,12 +200,7 @@ TEST(CpuEngine, CellListAndAllPairsRunsIdentical) {
         auto si = s;
         si.neighbourSearch = ns;
         CpuEngine<2> eng(si);
-        eng.setState(ps0, TimeState{});
-        EXPECT_FALSE(eng.advance(1e9, 10).fault);
-        ParticleSet<2> ps;
-        TimeState ts;
-        eng.getState(ps, ts);
-        return ps;
+        return stateAfter(eng, ps0, 10);
     };
     std::string what;
     EXPECT_TRUE(bitIdentical(runWith(NeighbourSearch::cellList), runWith(NeighbourSearch::allPairs), what))
@@ -270,12 +275,7 @@ TEST(CpuEngine, FloatStateDiagnosticRoundsWhatItSays) {
             setenv("SPHFOAM_CPU_FLOAT_STATE", bits, 1);
         CpuEngine<2> eng(blobSettings<2>(n, dx, IntegratorType::symplectic, 0.0));
         unsetenv("SPHFOAM_CPU_FLOAT_STATE");
-        eng.setState(ps0, TimeState{});
-        EXPECT_FALSE(eng.advance(1e9, 20).fault);
-        ParticleSet<2> ps;
-        TimeState ts;
-        eng.getState(ps, ts);
-        return ps;
+        return stateAfter(eng, ps0, 20);
     };
     auto isFloat = [](double x) { return double(float(x)) == x; };
     struct Count {
