@@ -49,8 +49,9 @@ fi
 if has racecheck; then
   log racecheck
   # The force kernel's lane groups (TPP lanes per particle, a shared-memory queue of hits) under racecheck,
-  # one lane count at a time (SPHFOAM_TPP; 1 = one thread per particle; RACECHECK_TPP="" none), on the seed case; then the restart
-  # test that died under racecheck in session 5, with its exit status (128 + signal when killed).
+  # one lane count at a time (SPHFOAM_TPP; 1 = one thread per particle; RACECHECK_TPP="" none), on the seed
+  # case; then the restart test that died under racecheck in session 5, with its exit status (128 + signal
+  # when killed).
   for tpp in ${RACECHECK_TPP-32 16 8 4 1}; do
     SPHFOAM_TPP=$tpp timeout 200 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter='CudaEngine.AgreesWithCpuOnDamBreakObstacle250Steps' > "$OUTDIR/racecheck-tpp$tpp.log" 2>&1
     rc=$?

@@ -154,30 +154,27 @@ TEST(Mdbc, BlendsContinuouslyFromShepardIntoTheExtrapolation) {
     const Vec<2, double> xg{{0, 0.005}}, xb{{0, -0.005}};
     const MdbcParams<double> p = mdbcParams(1000); // determinantLimit L = 1e-3
     ASSERT_EQ(p.determinantLimit, 1e-3);
-    auto rhoAt = [&](double d) {
+    auto rhoAt = [&](double d, const MdbcParams<double>& params) {
         GhostMoments<2, double> acc{};
         acc.a[0][0] = 1, acc.a[1][1] = d, acc.a[2][2] = 1;
         acc.b[0] = 1010, acc.b[1] = 0, acc.b[2] = -2000;
-        return mdbcBoundaryDensity(acc, xg, xb, p);
+        return mdbcBoundaryDensity(acc, xg, xb, params);
     };
-    EXPECT_DOUBLE_EQ(rhoAt(0.5e-3), 1010);  // below L: Shepard
-    EXPECT_DOUBLE_EQ(rhoAt(1.0e-3), 1010);  // at L: still Shepard, the ramp starts from it
-    EXPECT_NEAR(rhoAt(1.5e-3), 1020, 1e-9); // half way
-    EXPECT_NEAR(rhoAt(2.0e-3), 1030, 1e-9); // from 2L: the extrapolation
-    EXPECT_NEAR(rhoAt(0.5), 1030, 1e-9);
+    EXPECT_DOUBLE_EQ(rhoAt(0.5e-3, p), 1010);  // below L: Shepard
+    EXPECT_DOUBLE_EQ(rhoAt(1.0e-3, p), 1010);  // at L: still Shepard, the ramp starts from it
+    EXPECT_NEAR(rhoAt(1.5e-3, p), 1020, 1e-9); // half way
+    EXPECT_NEAR(rhoAt(2.0e-3, p), 1030, 1e-9); // from 2L: the extrapolation
+    EXPECT_NEAR(rhoAt(0.5, p), 1030, 1e-9);
     // no step anywhere across the ramp: 20 kg/m^3 over a width L, so at most 20 * step / L between samples
     const double step = 1e-3 / 1000;
     double worst = 0;
     for (double d = 0.8e-3; d < 2.2e-3; d += step)
-        worst = std::max(worst, std::abs(rhoAt(d + step) - rhoAt(d)));
+        worst = std::max(worst, std::abs(rhoAt(d + step, p) - rhoAt(d, p)));
     EXPECT_LT(worst, 20 * step / 1e-3 * 1.001);
     // a limit of 0 keeps the plain extrapolation for every regular system
     MdbcParams<double> none = p;
     none.determinantLimit = 0;
-    GhostMoments<2, double> acc{};
-    acc.a[0][0] = 1, acc.a[1][1] = 1e-6, acc.a[2][2] = 1;
-    acc.b[0] = 1010, acc.b[2] = -2000;
-    EXPECT_NEAR(mdbcBoundaryDensity(acc, xg, xb, none), 1030, 1e-9);
+    EXPECT_NEAR(rhoAt(1e-6, none), 1030, 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------------------

@@ -58,11 +58,11 @@ template <int D> class CpuEngine final : public Engine<D> {
     void updateMdbcDensity();
     K load(const ParticleSet<D>& p, std::size_t i) const;
     void store(ParticleSet<D>& p, std::size_t i, const K& k) const;
-    // SPHFOAM_CPU_FLOAT_STATE (a diagnostic, off by default; bench/NOTES.md, "Session 13"): store
-    // rounds the state to float as the CUDA engine keeps it, bit 1 the positions, 2 the velocities, 4 the
-    // densities; bit 8: the rate evaluation sees the positions rounded to float while the state keeps them in
-    // double (the compensated CUDA update, whose forces use the high parts); bit 16 (without 4): rho - rho0
-    // in float. So the effect of float storage alone (double arithmetic kept) can be measured here.
+    // SPHFOAM_CPU_FLOAT_STATE (a diagnostic, off by default; bench/NOTES.md, "Session 13"): store rounds the
+    // state to float as the CUDA engine keeps it, bit 1 the positions, 2 the velocities, 4 the densities, 16
+    // (without 4) rho - rho0; bit 8: the pair sums of the rate evaluation see the positions rounded to float
+    // (mDBC's ghost sums do not) while the state keeps them in double, as in the compensated CUDA update. So
+    // the effect of float storage alone (double arithmetic kept) can be measured here.
     unsigned floatState_ = 0;
 
     // ps_ is the state (structure of arrays); saved_ holds the start-of-step state of the
