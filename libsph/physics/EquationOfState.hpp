@@ -14,15 +14,23 @@ template <class T> struct TaitParams {
     T c0;
 };
 
-// gamma = 7 (water, Monaghan 1994) is evaluated by multiplications: exact, and it keeps the special-function
-// units free in the GPU pair loop; any other gamma goes through pow.
+// The pressure from the density deviation drho = rho - rho0 (the form both engines store; Integrators.hpp):
+// P = B [(1 + s)^gamma - 1], s = drho / rho0. gamma = 7 (water, Monaghan 1994) is the expanded binomial in
+// Horner form, (1 + s)^7 - 1 = s (7 + s (21 + s (35 + s (35 + s (21 + s (7 + s)))))): exact algebra, no pow,
+// and no cancellation of r^7 against 1, so a float s of a few 1e-3 gives P to float's relative precision
+// where r^7 - 1 from a float r = rho/rho0 (ulp 6e-8) loses three digits (0.03 Pa at c0 = 22 m/s). Any other
+// gamma goes through expm1(gamma log1p(s)), which has no cancellation either.
+template <class T> SPH_HD T taitPressureOfDeviation(const TaitParams<T>& e, T drho) {
+    const T s = drho / e.rho0;
+    if (e.gamma == T(7))
+        return e.B * (s * (T(7) + s * (T(21) + s * (T(35) + s * (T(35) + s * (T(21) + s * (T(7) + s)))))));
+    return e.B * expm1(e.gamma * log1p(s));
+}
+
+// The same from the density itself; rho - rho0 is exact in floating point for rho within [rho0/2, 2 rho0]
+// (Sterbenz), which the density band keeps.
 template <class T> SPH_HD T taitPressure(const TaitParams<T>& e, T rho) {
-    T r = rho / e.rho0;
-    if (e.gamma == T(7)) {
-        T r2 = r * r;
-        return e.B * (r2 * r2 * r2 * r - T(1));
-    }
-    return e.B * (pow(r, e.gamma) - T(1));
+    return taitPressureOfDeviation(e, rho - e.rho0);
 }
 
 // c^2 = dP/drho = c0^2 (rho/rho0)^(gamma - 1)

@@ -52,6 +52,10 @@ template <int D, class T> struct ParticleRates {
 // and 1 / (B + P) (Fourtakas diffusion) depend on one particle only: they are computed once per particle, not
 // once per pair (for j on the GPU they are formed from the loaded row, and only the terms a pair uses
 // survive).
+// The density is carried twice: rho for the products and quotients, and drho = rho - rho0 for the density
+// differences of the diffusion term, which float resolves a hundred times finer in drho (ulp 5e-7 kg/m^3 at
+// a few kg/m^3) than as a difference of two rho ~ 1000 kg/m^3 (ulp 6e-5), against the 0.2 kg/m^3 that
+// hydrostatics puts between neighbours (bench/NOTES.md, session 14).
 template <int D, class T> struct FluidState {
     Vec<D, T> x;
     Vec<D, T> v;
@@ -60,26 +64,36 @@ template <int D, class T> struct FluidState {
     T m;
     T c;         // Tait sound speed at rho
     T invBPlusP; // 1 / (B + P)
+    T drho;      // kg/m^3, rho - rho0
 };
 
-template <class T> SPH_HD T pressureOverRho2(const TaitParams<T>& eos, T rho) {
-    return taitPressure(eos, rho) / (rho * rho);
+// P / rho^2 from the density deviation drho = rho - rho0 (what the engines store).
+template <class T> SPH_HD T pressureOverRho2OfDeviation(const TaitParams<T>& eos, T drho) {
+    const T rho = eos.rho0 + drho;
+    return taitPressureOfDeviation(eos, drho) / (rho * rho);
 }
 
-// A particle's pair-loop state from its density and its P/rho^2 as carried (the GPU rows).
+template <class T> SPH_HD T pressureOverRho2(const TaitParams<T>& eos, T rho) {
+    return pressureOverRho2OfDeviation(eos, rho - eos.rho0);
+}
+
+// A particle's pair-loop state from its density deviation and its P/rho^2 as carried (the GPU rows).
 template <int D, class T>
 SPH_HD FluidState<D, T> fluidStateFromRow(const SphParams<D, T>& prm, const Vec<D, T>& x, const Vec<D, T>& v,
-                                          T rho, T pOverRho2, T m) {
+                                          T drho, T pOverRho2, T m) {
+    const T rho = prm.eos.rho0 + drho;
     return {
-        x, v, rho, pOverRho2, m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + pOverRho2 * rho * rho)};
+        x,   v, rho, pOverRho2, m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + pOverRho2 * rho * rho),
+        drho};
 }
 
 // Derived quantities that depend on one particle only, computed once per particle before the pair loop.
 template <int D, class T>
 SPH_HD FluidState<D, T> makeFluidState(const SphParams<D, T>& prm, const Vec<D, T>& x, const Vec<D, T>& v,
                                        T rho, T m) {
-    const T p = taitPressure(prm.eos, rho);
-    return {x, v, rho, p / (rho * rho), m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + p)};
+    const T drho = rho - prm.eos.rho0; // exact (Sterbenz) inside the density band
+    const T p = taitPressureOfDeviation(prm.eos, drho);
+    return {x, v, rho, p / (rho * rho), m, taitSoundSpeed(prm.eos, rho), T(1) / (prm.eos.B + p), drho};
 }
 
 // The density-diffusion rate that j adds to i. With grad_i W_ij = F r_ij, (r_ji . grad_i W_ij) / |r_ij|^2 =
@@ -101,9 +115,9 @@ SPH_HD T densityDiffusionPair(const SphParams<D, T>& prm, const FluidState<D, T>
     if (Scheme::densityDiffusion(prm) == DensityDiffusionType::fourtakas2019) {
         const T dp = -prm.eos.rho0 * dot(prm.g, rij); // rho0 g . r_ji
         const T u = dp * a.invBPlusP;                 // B + P_i > 0 for rho_i > 0
-        drho = (b.rho - a.rho) - a.rho * taitDensityRatioMinusOne(prm.eos, u);
+        drho = (b.drho - a.drho) - a.rho * taitDensityRatioMinusOne(prm.eos, u);
     } else {
-        drho = b.rho - a.rho;
+        drho = b.drho - a.drho; // rho_j - rho_i, resolved in the deviations (FluidState)
     }
     return -T(2) * prm.delta * prm.kernel.h * prm.eos.c0 * drho * F * (b.m / b.rho);
 }

@@ -7,21 +7,26 @@ namespace sph {
 
 enum class IntegratorType { predictorCorrector, leapfrog, symplectic };
 
-// The integrated per-particle state.
+// The integrated per-particle state. The density is carried as its deviation from the reference density,
+// drho = rho - rho0: the updates below are affine in it (the symplectic one gets rho0 to form rho), and a
+// float deviation of a few kg/m^3 resolves the per-step changes dt * drho/dt that a float rho ~ 1000 kg/m^3
+// (ulp 6e-5) rounds away; that lost resolution made the CUDA engine fail hydrostaticTank (bench/NOTES.md,
+// sessions 13-14). In double the deviation changes nothing measurable.
 template <int D, class T> struct Kinematics {
     Vec<D, T> x;
     Vec<D, T> v;
-    T rho;
+    T drho; // kg/m^3, rho - rho0
     T e;
 };
 
 // Predictor-corrector of Monaghan 1994 (sec. 5, after Monaghan 1989): two rate evaluations per step.
-//   predict: q_{n+1/2} = q_n + dt/2 (dq/dt)_n                      for q = v, rho, e;  x with the XSPH velocity
-//   correct: q_{n+1/2} = q_n + dt/2 (dq/dt)_{n+1/2};   q_{n+1} = 2 q_{n+1/2} - q_n = q_n + dt (dq/dt)_{n+1/2}
+//   predict: q_{n+1/2} = q_n + dt/2 (dq/dt)_n                      for q = v, rho, e;  x with the XSPH
+//   velocity correct: q_{n+1/2} = q_n + dt/2 (dq/dt)_{n+1/2};   q_{n+1} = 2 q_{n+1/2} - q_n = q_n + dt
+//   (dq/dt)_{n+1/2}
 template <int D, class T>
 SPH_HD Kinematics<D, T> pcPredict(const Kinematics<D, T>& s0, const ParticleRates<D, T>& r, T dt) {
     T hdt = T(0.5) * dt;
-    return {s0.x + hdt * (s0.v + r.xsph), s0.v + hdt * r.dvdt, s0.rho + hdt * r.drhodt, s0.e + hdt * r.dedt};
+    return {s0.x + hdt * (s0.v + r.xsph), s0.v + hdt * r.dvdt, s0.drho + hdt * r.drhodt, s0.e + hdt * r.dedt};
 }
 
 // vHalf is the predicted half-step velocity the rates were evaluated with; the position uses the XSPH
@@ -29,7 +34,7 @@ SPH_HD Kinematics<D, T> pcPredict(const Kinematics<D, T>& s0, const ParticleRate
 template <int D, class T>
 SPH_HD Kinematics<D, T> pcCorrect(const Kinematics<D, T>& s0, const Vec<D, T>& vHalf,
                                   const ParticleRates<D, T>& rHalf, T dt) {
-    return {s0.x + dt * (vHalf + rHalf.xsph), s0.v + dt * rHalf.dvdt, s0.rho + dt * rHalf.drhodt,
+    return {s0.x + dt * (vHalf + rHalf.xsph), s0.v + dt * rHalf.dvdt, s0.drho + dt * rHalf.drhodt,
             s0.e + dt * rHalf.dedt};
 }
 
@@ -41,19 +46,21 @@ SPH_HD Kinematics<D, T> pcCorrect(const Kinematics<D, T>& s0, const Vec<D, T>& v
 template <int D, class T>
 SPH_HD Kinematics<D, T> symplecticPredict(const Kinematics<D, T>& s0, const ParticleRates<D, T>& r, T dt) {
     T hdt = T(0.5) * dt;
-    return {s0.x + hdt * s0.v, s0.v + hdt * r.dvdt, s0.rho + hdt * r.drhodt, s0.e + hdt * r.dedt};
+    return {s0.x + hdt * s0.v, s0.v + hdt * r.dvdt, s0.drho + hdt * r.drhodt, s0.e + hdt * r.dedt};
 }
 //   correct: v_{n+1} = v_n + dt a_{n+1/2},  x_{n+1} = x_n + dt (v_n + v_{n+1}) / 2  (+ dt xsph_{n+1/2}),
 //            rho_{n+1} = rho_n (2 - eps) / (2 + eps),  eps = -(D_{n+1/2} / rho_{n+1/2}) dt,
 //            e_{n+1} = e_n + dt (de/dt)_{n+1/2}
-// sHalf is the predicted state the rates rHalf were evaluated at (only its density is used).
+// sHalf is the predicted state the rates rHalf were evaluated at (only its density is used). On the
+// deviation: rho_n (2 - eps) / (2 + eps) - rho0 = drho_n - rho_n 2 eps / (2 + eps), without forming
+// rho_{n+1}.
 template <int D, class T>
 SPH_HD Kinematics<D, T> symplecticCorrect(const Kinematics<D, T>& s0, const Kinematics<D, T>& sHalf,
-                                          const ParticleRates<D, T>& rHalf, T dt) {
+                                          const ParticleRates<D, T>& rHalf, T dt, T rho0) {
     Vec<D, T> v1 = s0.v + dt * rHalf.dvdt;
-    T eps = -(rHalf.drhodt / sHalf.rho) * dt;
-    return {s0.x + (T(0.5) * dt) * (s0.v + v1) + dt * rHalf.xsph, v1, s0.rho * (T(2) - eps) / (T(2) + eps),
-            s0.e + dt * rHalf.dedt};
+    T eps = -(rHalf.drhodt / (rho0 + sHalf.drho)) * dt;
+    T drho1 = s0.drho - (rho0 + s0.drho) * (T(2) * eps / (T(2) + eps));
+    return {s0.x + (T(0.5) * dt) * (s0.v + v1) + dt * rHalf.xsph, v1, drho1, s0.e + dt * rHalf.dedt};
 }
 
 // Leapfrog in velocity-Verlet (kick-drift-kick) form with one rate evaluation per step (Monaghan 2005,
@@ -63,26 +70,27 @@ SPH_HD Kinematics<D, T> symplecticCorrect(const Kinematics<D, T>& s0, const Kine
 template <int D, class T>
 SPH_HD Kinematics<D, T> leapfrogDriftPredict(const Kinematics<D, T>& s, const ParticleRates<D, T>& rn, T dt) {
     return {s.x + dt * (s.v + rn.xsph) + (T(0.5) * dt * dt) * rn.dvdt, s.v + dt * rn.dvdt,
-            s.rho + dt * rn.drhodt, s.e + dt * rn.dedt};
+            s.drho + dt * rn.drhodt, s.e + dt * rn.dedt};
 }
 //   q_{n+1} = q* + dt/2 [ (dq/dt)_{n+1} - (dq/dt)_n ]  =  q_n + dt/2 [ (dq/dt)_n + (dq/dt)_{n+1} ]
 template <int D, class T>
 SPH_HD Kinematics<D, T> leapfrogCorrect(const Kinematics<D, T>& sPred, const ParticleRates<D, T>& rn,
                                         const ParticleRates<D, T>& rn1, T dt) {
     T hdt = T(0.5) * dt;
-    return {sPred.x, sPred.v + hdt * (rn1.dvdt - rn.dvdt), sPred.rho + hdt * (rn1.drhodt - rn.drhodt),
+    return {sPred.x, sPred.v + hdt * (rn1.dvdt - rn.dvdt), sPred.drho + hdt * (rn1.drhodt - rn.drhodt),
             sPred.e + hdt * (rn1.dedt - rn.dedt)};
 }
 
-// DBC (Crespo et al. 2007): a dynamic boundary particle is advanced by the fluid's scheme with rates that hold
-// only d rho/dt; this keeps its position, velocity and energy exactly (`fixed`) and takes only the density,
-// floored at rho0 as DualSPHysics does so that a boundary never sucks fluid in.
+// DBC (Crespo et al. 2007): a dynamic boundary particle is advanced by the fluid's scheme with rates that
+// hold only d rho/dt; this keeps its position, velocity and energy exactly (`fixed`) and takes only the
+// density, floored at rho0 (drho = 0) as DualSPHysics does so that a boundary never sucks fluid in.
 template <int D, class T>
-SPH_HD Kinematics<D, T> boundaryDensityOnly(const Kinematics<D, T>& fixed, const Kinematics<D, T>& advanced, T rho0) {
-    return {fixed.x, fixed.v, advanced.rho < rho0 ? rho0 : advanced.rho, fixed.e};
+SPH_HD Kinematics<D, T> boundaryDensityOnly(const Kinematics<D, T>& fixed, const Kinematics<D, T>& advanced) {
+    return {fixed.x, fixed.v, advanced.drho < T(0) ? T(0) : advanced.drho, fixed.e};
 }
 
-// Largest stable step for one particle (Monaghan & Kos 1999, J. Waterw. Port Coastal Ocean Eng. 125:145, eq. 9-10):
+// Largest stable step for one particle (Monaghan & Kos 1999, J. Waterw. Port Coastal Ocean Eng. 125:145, eq.
+// 9-10):
 //   dt_f = sqrt(h / |a_i|),  dt_cv = h / (c_i + 0.6 (alpha c_i + beta max_j mu_ij)).
 // The global step is CFL * min_i min(dt_f, dt_cv).
 // With the laminar viscosity the artificial terms are off: dt_cv = h / (c_i + max_j mu_ij) (the DualSPHysics

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace sph;
@@ -50,6 +51,34 @@ TEST(EquationOfState, ReferenceStateAndSoundSpeed) {
     }
     // B (rho/rho0)^gamma - B by hand
     EXPECT_NEAR(taitPressure(e, 1010.0), e.B * (std::pow(1.01, 7) - 1), 1e-9 * e.B);
+}
+
+// The pressure from the density deviation (the form the engines store): equal to B [(rho/rho0)^gamma - 1] in
+// double, and in float accurate to float's relative precision of P itself, where r^7 - 1 from a float rho
+// loses digits to the cancellation (the reason for the deviation form; EquationOfState.hpp).
+TEST(EquationOfState, PressureOfTheDensityDeviation) {
+    for (double gamma : {7.0, 3.0}) {
+        const auto e = tait(1000, 22.1, gamma);
+        TaitParams<float> ef{1000.f, float(e.B), float(gamma), 22.1f};
+        double worstDev = 0, worstAbs = 0;
+        for (int i = 1; i <= 200; ++i) {
+            const double drho = 5.0 * i / 200.0 * (i % 2 ? 1 : -1); // +-0.025 .. 5 kg/m^3
+            // long double: pow(1 + s, gamma) - 1 cancels ~|log10 s| digits, which double cannot spare here
+            const double exact =
+                double((long double)e.B * (std::pow(1.0L + drho / 1000.0L, (long double)gamma) - 1));
+            EXPECT_NEAR(taitPressureOfDeviation(e, drho), exact, 1e-12 * std::abs(exact)) << gamma;
+            const float fd = float(drho);
+            const double ref = double((long double)ef.B *
+                                      (std::pow(1.0L + (long double)fd / 1000.0L, (long double)gamma) - 1));
+            worstDev = std::max(worstDev, std::abs(taitPressureOfDeviation(ef, fd) - ref) / std::abs(ref));
+            const float r = (1000.f + fd) / 1000.f;
+            const float pAbs = gamma == 7 ? ef.B * (r * r * r * r * r * r * r - 1.f)
+                                          : ef.B * (std::pow(r, float(gamma)) - 1.f);
+            worstAbs = std::max(worstAbs, std::abs(pAbs - ref) / std::abs(ref));
+        }
+        EXPECT_LT(worstDev, 1e-6) << "gamma " << gamma; // a few float ulps of P
+        EXPECT_GT(worstAbs, 1e-4) << "gamma " << gamma; // what the absolute form loses near rho0
+    }
 }
 
 // The seeded dam break starts hydrostatic: P(rho_i) = rho0 |g| (H - y_i) for every fluid particle below the

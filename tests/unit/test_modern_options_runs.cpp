@@ -26,9 +26,10 @@ using namespace sph::blob_test;
 // Symplectic integrator
 
 // Constant rates: the position is exact, x_n + dt v_n + dt^2/2 a; the density update is
-// rho_n (2 - eps)/(2 + eps), eps = -D dt / rho_{n+1/2}.
+// rho_n (2 - eps)/(2 + eps), eps = -D dt / rho_{n+1/2}, here carried as the deviation rho - rho0.
 TEST(ModernOptions, SymplecticUpdatesClosedForm) {
-    Kinematics<2, double> s0{v2(1, 2), v2(0.5, -1), 1000, 3};
+    const double rho0 = 1000;
+    Kinematics<2, double> s0{v2(1, 2), v2(0.5, -1), 10, 3}; // rho_n = 1010
     auto r = ParticleRates<2, double>::zero();
     r.dvdt = v2(0, -9.81);
     r.drhodt = 40;
@@ -37,14 +38,33 @@ TEST(ModernOptions, SymplecticUpdatesClosedForm) {
     const auto half = symplecticPredict(s0, r, dt);
     EXPECT_DOUBLE_EQ(half.x[0], 1 + 0.5 * dt * 0.5);
     EXPECT_DOUBLE_EQ(half.v[1], -1 - 0.5 * dt * 9.81);
-    EXPECT_DOUBLE_EQ(half.rho, 1000 + 0.5 * dt * 40);
-    const auto s1 = symplecticCorrect(s0, half, r, dt);
+    EXPECT_DOUBLE_EQ(half.drho, 10 + 0.5 * dt * 40);
+    const auto s1 = symplecticCorrect(s0, half, r, dt, rho0);
     EXPECT_NEAR(s1.x[1], 2 - dt - 0.5 * dt * dt * 9.81, 1e-15);
     EXPECT_NEAR(s1.v[1], -1 - dt * 9.81, 1e-15);
-    const double eps = -40 / half.rho * dt;
-    EXPECT_DOUBLE_EQ(s1.rho, 1000 * (2 - eps) / (2 + eps));
-    EXPECT_NEAR(s1.rho, 1000 + dt * 40, 1e-3 * dt * 40); // agrees with the Euler update to O(dt^2)
+    const double eps = -40 / (rho0 + half.drho) * dt;
+    EXPECT_NEAR(rho0 + s1.drho, 1010 * (2 - eps) / (2 + eps), 1e-12);
+    EXPECT_NEAR(s1.drho, 10 + dt * 40, 1e-3 * dt * 40); // agrees with the Euler update to O(dt^2)
     EXPECT_DOUBLE_EQ(s1.e, 3 + dt * 2);
+}
+
+// Why the state carries rho - rho0 (Integrators.hpp, Kinematics): in float, 1000 steps of dt * drho/dt =
+// 1e-5 kg/m^3 each (a near-hydrostatic particle's density drift) are all kept on the deviation, and all lost
+// on an absolute density of ~1000 kg/m^3, whose ulp is 6e-5.
+TEST(ModernOptions, FloatDensityDeviationKeepsIncrementsAnAbsoluteDensityLoses) {
+    auto r = ParticleRates<2, float>::zero();
+    r.drhodt = 0.01f;
+    const float dt = 1e-3f;
+    Kinematics<2, float> dev{Vec<2, float>::zero(), Vec<2, float>::zero(), 2.5f, 0.f};
+    Kinematics<2, float> abs = dev;
+    abs.drho = 1002.5f; // the same update applied to the absolute density, as before session 14
+    for (int k = 0; k < 1000; ++k) {
+        dev = pcCorrect(dev, dev.v, r, dt);
+        abs = pcCorrect(abs, abs.v, r, dt);
+    }
+    // the 0.01 added, to 0.5 % (each 1e-5 is rounded to the deviation's ulp of 2.4e-7, a bias of 0.06 ulp)
+    EXPECT_NEAR(dev.drho, 2.51f, 5e-5f);
+    EXPECT_EQ(abs.drho, 1002.5f); // every increment rounded away
 }
 
 namespace {

@@ -105,7 +105,7 @@ template <int D> typename CpuEngine<D>::K CpuEngine<D>::load(const ParticleSet<D
         k.x[a] = p.x[a][i];
         k.v[a] = p.v[a][i];
     }
-    k.rho = p.rho[i];
+    k.drho = p.rho[i] - s_.params.eos.rho0; // exact (Sterbenz) inside the density band
     k.e = p.e[i];
     return k;
 }
@@ -115,7 +115,8 @@ template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, cons
         p.x[a][i] = k.x[a];
         p.v[a][i] = k.v[a];
     }
-    p.rho[i] = k.rho;
+    const double rho0 = s_.params.eos.rho0;
+    p.rho[i] = rho0 + k.drho;
     p.e[i] = k.e;
     if (floatState_) [[unlikely]] {
         for (int a = 0; a < D; ++a) {
@@ -125,9 +126,9 @@ template <int D> void CpuEngine<D>::store(ParticleSet<D>& p, std::size_t i, cons
                 p.v[a][i] = roundedToFloat(k.v[a]);
         }
         if (floatState_ & 4u)
-            p.rho[i] = roundedToFloat(k.rho);
+            p.rho[i] = roundedToFloat(rho0 + k.drho);
         else if (floatState_ & 16u) // the density kept as a float deviation from rho0
-            p.rho[i] = s_.params.eos.rho0 + roundedToFloat(k.rho - s_.params.eos.rho0);
+            p.rho[i] = rho0 + roundedToFloat(k.drho);
     }
 }
 
@@ -164,7 +165,7 @@ template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
             for (int a = 0; a < D; ++a)
                 k.x[a] = roundedToFloat(k.x[a]);
         }
-        fluidState_[i] = makeFluidState(prm, k.x, k.v, k.rho, ps_.m[i]);
+        fluidState_[i] = makeFluidState(prm, k.x, k.v, ps_.rho[i], ps_.m[i]);
     }
     out.assign(n, R::zero());
     const std::size_t nf = fluid_.size();
@@ -195,11 +196,10 @@ template <int D> void CpuEngine<D>::evaluateRates(std::vector<R>& out) {
 // DBC: the boundary particles go through the same update as the fluid (their rates hold only d rho/dt), of
 // which only the density is kept.
 template <int D> template <class Step> void CpuEngine<D>::advanceBoundaryDensity(Step&& step) {
-    const double rho0 = s_.params.eos.rho0;
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < dynBound_.size(); ++b) {
         std::uint32_t i = dynBound_[b];
-        store(ps_, i, boundaryDensityOnly(load(ps_, i), step(i), rho0));
+        store(ps_, i, boundaryDensityOnly(load(ps_, i), step(i)));
     }
 }
 
@@ -257,12 +257,12 @@ template <int D> void CpuEngine<D>::stepPredictorCorrector(double dt) {
         std::uint32_t i = fluid_[f];
         K sHalf = load(ps_, i), s0 = load(saved_, i);
         store(ps_, i,
-              symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
+              symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt, s_.params.eos.rho0)
                          : pcCorrect(s0, sHalf.v, ratesNew_[i], dt));
     }
     advanceBoundaryDensity([&](std::uint32_t i) {
         K sHalf = load(ps_, i), s0 = load(saved_, i);
-        return symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt)
+        return symplectic ? symplecticCorrect(s0, sHalf, ratesNew_[i], dt, s_.params.eos.rho0)
                           : pcCorrect(s0, sHalf.v, ratesNew_[i], dt);
     });
     ratesValid_ = false; // the next step evaluates at the corrected state
@@ -293,18 +293,19 @@ template <int D> bool CpuEngine<D>::checkState(AdvanceResult& res) const {
     const double lo = s_.rhoMinFactor * s_.params.eos.rho0, hi = s_.rhoMaxFactor * s_.params.eos.rho0;
     for (std::uint32_t i : fluid_) {
         K k = load(ps_, i);
-        bool finite = std::isfinite(k.rho) && std::isfinite(k.e);
+        const double rho = ps_.rho[i];
+        bool finite = std::isfinite(rho) && std::isfinite(k.e);
         for (int a = 0; a < D; ++a)
             finite = finite && std::isfinite(k.x[a]) && std::isfinite(k.v[a]);
-        const char* what = !finite                      ? "non-finite value"
-                           : (k.rho < lo || k.rho > hi) ? "density out of band"
-                                                        : nullptr;
+        const char* what = !finite                  ? "non-finite value"
+                           : (rho < lo || rho > hi) ? "density out of band"
+                                                    : nullptr;
         if (!what)
             continue;
         res.fault = true;
         res.faultMessage =
             fmt::format("{} at particle id {} (x = {}, rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])", what,
-                        ps_.id[i], fmt::join(k.x.c, k.x.c + D, " "), k.rho, lo, hi);
+                        ps_.id[i], fmt::join(k.x.c, k.x.c + D, " "), rho, lo, hi);
         return false;
     }
     return true;

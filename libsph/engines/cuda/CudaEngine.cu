@@ -207,9 +207,11 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
     fullRefreshDue_ = true;
     uploadGhosts(ps);
     const long long nSet = (long long)ps.size();
+    const double rho0 = v_.prm.eos.rho0; // the device's float rho0, so that rho = rho0 + drho means one thing
 #pragma omp parallel for schedule(static) // each i its own rows (every migration of a -parallel GPU rank)
     for (long long i = 0; i < nSet; ++i) {
-        float p = pressureOverRho2(v_.prm.eos, float(ps.rho[i]));
+        const float drho = float(ps.rho[i] - rho0); // the rows carry rho - rho0 (Kinematics, Integrators.hpp)
+        float p = pressureOverRho2OfDeviation(v_.prm.eos, drho);
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0}, lo[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             x[k] = float(ps.x[k][i]);
@@ -222,7 +224,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
             else
                 pinLo_[i] = make_float2(lo[0], lo[1]);
         }
-        pinA_[i] = make_float4(x[0], x[1], x[2], float(ps.rho[i]));
+        pinA_[i] = make_float4(x[0], x[1], x[2], drho);
         pinB_[i] = make_float4(u[0], u[1], u[2], p);
         pinE_[i] = float(ps.e[i]);
         pinSlot_[i] = std::uint32_t(i) | (ps.kind[i] == ParticleKind::boundary ? kBoundaryBit : 0u);
@@ -423,7 +425,7 @@ template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts)
     if (v_.xlo)
         SPH_CUDA(cudaMemcpyAsync(pinLo_, v_.xlo, N * sizeof(PosLo<D>), cudaMemcpyDeviceToHost, stream_));
     Control c = readControl();
-    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N, pinLo_}, host_);
+    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N, v_.prm.eos.rho0, pinLo_}, host_);
     ps = host_;
     ts.time = c.t;
     ts.step = c.step;

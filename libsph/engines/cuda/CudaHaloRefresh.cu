@@ -89,7 +89,7 @@ template <int D> __global__ void kHaloPressure(DeviceView<D> v, int from) {
     const int k = from + blockIdx.x * blockDim.x + threadIdx.x;
     if (k >= v.n)
         return;
-    v.B[k].w = pressureOverRho2(v.prm.eos, v.A[k].w);
+    v.B[k].w = pressureOverRho2OfDeviation(v.prm.eos, v.A[k].w);
 }
 
 // After a sort: where each owned setState index and each halo particle now is.
@@ -128,7 +128,7 @@ __global__ void kScatterHalo(DeviceView<D> v, int count, const std::uint32_t* ha
     const std::uint32_t k = haloPos[h];
     const float4 a = inA[h];
     float4 b = inB[h];
-    b.w = pressureOverRho2(v.prm.eos, a.w);
+    b.w = pressureOverRho2OfDeviation(v.prm.eos, a.w);
     v.A[k] = a;
     v.B[k] = b;
     v.e[k] = inE[h];
@@ -273,7 +273,7 @@ template <int D> ParticleSet<D> CudaEngine<D>::candidatesFromPinned(std::size_t 
             c.x[d][j] = xa[d];
             c.v[d][j] = va[d];
         }
-        c.rho[j] = a.w;
+        c.rho[j] = double(v_.prm.eos.rho0) + double(a.w); // the rows carry rho - rho0
         c.e[j] = pinE_[j];
         c.m[j] = host_.m[i];
         c.kind[j] = host_.kind[i];
@@ -289,7 +289,7 @@ template <int D> void CudaEngine<D>::packHaloRows(const ParticleSet<D>& halo, st
             x[d] = float(halo.x[d][h]);
             u[d] = float(halo.v[d][h]);
         }
-        pinA_[first + h] = make_float4(x[0], x[1], x[2], float(halo.rho[h]));
+        pinA_[first + h] = make_float4(x[0], x[1], x[2], float(halo.rho[h] - double(v_.prm.eos.rho0)));
         pinB_[first + h] = make_float4(u[0], u[1], u[2], 0.f);
         pinE_[first + h] = float(halo.e[h]);
     }

@@ -34,11 +34,13 @@ template <int D> __global__ void kMdbcDensity(DeviceView<D> v, const float4* gho
         if (__ldg(&v.slot[j]) & kBoundaryBit)
             return;
         const float4 aj = __ldg(&v.A[j]);
-        accumulateGhostMoments<D, float>(v.prm.kernel, xg, xyz<D>(aj), v.massFluid, aj.w, acc);
+        accumulateGhostMoments<D, float>(v.prm.kernel, xg, xyz<D>(aj), v.massFluid, v.prm.eos.rho0 + aj.w,
+                                         acc);
     });
     const float rho = mdbcBoundaryDensity<D, float>(acc, xg, xyz<D>(a), v.prm.mdbc);
-    v.A[i].w = rho;
-    v.B[i].w = pressureOverRho2(v.prm.eos, rho);
+    const float drho = rho - v.prm.eos.rho0; // the rows carry rho - rho0; exact (Sterbenz)
+    v.A[i].w = drho;
+    v.B[i].w = pressureOverRho2OfDeviation(v.prm.eos, drho);
 }
 } // namespace
 

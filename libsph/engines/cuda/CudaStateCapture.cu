@@ -82,15 +82,15 @@ namespace {
 template <int D> class CudaStateCapture final : public StateCapture<D> {
   public:
     CudaStateCapture(std::shared_ptr<CaptureBuffers> b, std::shared_ptr<const ParticleSet<D>> templ,
-                     const TimeState& ts)
-        : StateCapture<D>(ts), b_(std::move(b)), templ_(std::move(templ)), hostStep_(ts.step) {}
+                     const TimeState& ts, double rho0)
+        : StateCapture<D>(ts), b_(std::move(b)), templ_(std::move(templ)), hostStep_(ts.step), rho0_(rho0) {}
 
     void collect(ParticleSet<D>& ps) override {
         if (!b_)
             throw Error("internal: a CUDA state capture was collected twice");
         SPH_CUDA(cudaEventSynchronize(b_->copied));
         ps = *templ_; // masses, kinds, ids (and sizes); the rest is overwritten
-        unpackDeviceState<D>({b_->hA, b_->hB, b_->hE, b_->hSlot, b_->n, b_->hLo}, ps);
+        unpackDeviceState<D>({b_->hA, b_->hB, b_->hE, b_->hSlot, b_->n, rho0_, b_->hLo}, ps);
         b_.reset(); // the engine may reuse the buffers from now on
     }
 
@@ -98,6 +98,7 @@ template <int D> class CudaStateCapture final : public StateCapture<D> {
     std::shared_ptr<CaptureBuffers> b_;
     std::shared_ptr<const ParticleSet<D>> templ_;
     long long hostStep_;
+    double rho0_; // kg/m^3, the device's reference density (the rows carry rho - rho0)
 };
 
 } // namespace
@@ -145,7 +146,7 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
     ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
     if (!captureTemplate_) // -parallel's setState makes none
         captureTemplate_ = std::make_shared<const ParticleSet<D>>(host_);
-    return std::make_unique<CudaStateCapture<D>>(capture_, captureTemplate_, ts);
+    return std::make_unique<CudaStateCapture<D>>(capture_, captureTemplate_, ts, v_.prm.eos.rho0);
 }
 
 template std::unique_ptr<StateCapture<2>> CudaEngine<2>::captureState();

@@ -61,7 +61,7 @@ template <int D> using PosLo = std::conditional_t<D == 2, float2, float4>;
 
 template <int D> struct DeviceView {
     int n;
-    float4* A; // x, y, z, rho
+    float4* A; // x, y, z, rho - rho0 (the deviation: Kinematics in physics/Integrators.hpp says why)
     float4* B; // vx, vy, vz, P/rho^2
     float* e;  // specific internal energy
     // m: the positions' low parts, x = A.xyz + xlo exactly (compensated update, v16); null (the plain float
@@ -72,7 +72,7 @@ template <int D> struct DeviceView {
     float4* Rb;    // rates: XSPH correction (xyz), de/dt
     float4* RaOld; // leapfrog: rates at the start of the step
     float4* RbOld;
-    float4* A0;    // predictor-corrector and symplectic: x, rho at the start of the step
+    float4* A0;    // predictor-corrector and symplectic: x, rho - rho0 at the start of the step
     float4* V0;    // predictor-corrector and symplectic: v, e at the start of the step
     float4* ghost; // mDBC: the ghost node of each boundary particle in setState order (index slot without
                    // kBoundaryBit; CudaMdbc.cu); null for other boundary models

@@ -10,11 +10,12 @@
 namespace sph::cuda {
 
 struct PinnedState {
-    const float4* A;           // x, y, z, rho
+    const float4* A;           // x, y, z, rho - rho0
     const float4* B;           // vx, vy, vz, p/rho^2
     const float* e;            // J/kg
     const std::uint32_t* slot; // index in the setState set, bits 31/30 marking boundary/halo particles
     std::size_t n;
+    double rho0;              // kg/m^3, the device's reference density: rho = rho0 + A.w
     const void* lo = nullptr; // PosLo<D>: the positions' low parts, added in double; null: none
 };
 
@@ -42,7 +43,7 @@ template <int D> void unpackDeviceState(const PinnedState& h, ParticleSet<D>& ps
             ps.x[d][i] = double(xa[d]) + double(la[d]);
             ps.v[d][i] = va[d];
         }
-        ps.rho[i] = a.w;
+        ps.rho[i] = h.rho0 + double(a.w);
         ps.e[i] = h.e[k];
     }
 }

@@ -228,20 +228,19 @@ template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const
 template <int D>
 __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
                                            bool finalOfStep) {
-    v.A[i] = pack<D>(s.x, s.rho);
-    v.B[i] = pack<D>(s.v, pressureOverRho2(v.prm.eos, s.rho));
+    v.A[i] = pack<D>(s.x, s.drho); // the rows carry rho - rho0 (Integrators.hpp, Kinematics)
+    v.B[i] = pack<D>(s.v, pressureOverRho2OfDeviation(v.prm.eos, s.drho));
     v.e[i] = s.e;
     if (!finalOfStep)
         return;
-    bool finite = isfinite(s.rho) && isfinite(s.e);
+    const float rho = v.prm.eos.rho0 + s.drho;
+    bool finite = isfinite(s.drho) && isfinite(s.e);
     for (int k = 0; k < D; ++k)
         finite = finite && isfinite(s.x[k]) && isfinite(s.v[k]);
-    int code = !finite                                            ? kFaultNonFinite
-               : (s.rho < v.step.rhoMin || s.rho > v.step.rhoMax) ? kFaultDensity
-                                                                  : 0;
+    int code = !finite ? kFaultNonFinite : (rho < v.step.rhoMin || rho > v.step.rhoMax) ? kFaultDensity : 0;
     if (code && atomicCAS(&v.ctrl->fault, 0, code) == 0) {
         v.ctrl->faultSlot = int(v.slot[i] & kSlotIndexMask);
-        v.ctrl->faultValue = s.rho;
+        v.ctrl->faultValue = rho;
     }
 }
 
@@ -291,14 +290,14 @@ template <int D> __global__ void kPredictPC(DeviceView<D> v) {
     v.V0[i] = pack<D>(s0.v, s0.e);
     const ParticleRates<D, float> r = loadRates<D>(v.Ra[i], v.Rb[i]);
     const Kinematics<D, float> s = v.step.symplectic ? symplecticPredict(s0, r, dt) : pcPredict(s0, r, dt);
-    storeState(v, i, boundary ? boundaryDensityOnly(s0, s, v.prm.eos.rho0) : s, false);
+    storeState(v, i, boundary ? boundaryDensityOnly(s0, s) : s, false);
 }
 
 // The integrator updates are affine in the position with unit slope, so called at x = 0 they return the
 // displacement alone, which is then added to hi + lo without rounding it away (core/CompensatedSum.hpp).
 template <int D>
 __device__ __forceinline__ Kinematics<D, float> positionedAt(const Kinematics<D, float>& s, Vec<D, float> x) {
-    return {x, s.v, s.rho, s.e};
+    return {x, s.v, s.drho, s.e};
 }
 
 // Where a drift starts. With the low parts kept, the integrator starts at the origin and so returns the
@@ -333,10 +332,10 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     Kinematics<D, float> s =
         v.step.symplectic
             ? symplecticCorrect(s0Start, Kinematics<D, float>{xyz<D>(aHalf), xyz<D>(bHalf), aHalf.w, 0.f}, r,
-                                dt)
+                                dt, v.prm.eos.rho0)
             : pcCorrect(s0Start, xyz<D>(bHalf), r, dt);
     if (boundary) { // its position is s0's (boundaryDensityOnly keeps the fixed state)
-        storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
+        storeState(v, i, boundaryDensityOnly(s0, s), false);
         return;
     }
     const float moved = advancePosition(v, i, s0.x, s.x);
@@ -350,7 +349,7 @@ template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     Kinematics<D, float> s = leapfrogDriftPredict(positionedAt(s0, driftOrigin(v, s0.x)),
                                                   loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
     if (boundary) {
-        storeState(v, i, boundaryDensityOnly(s0, s, v.prm.eos.rho0), false);
+        storeState(v, i, boundaryDensityOnly(s0, s), false);
         return;
     }
     const float moved = advancePosition(v, i, s0.x, s.x);
@@ -366,7 +365,7 @@ template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
         leapfrogCorrect(sPred, loadRates<D>(v.RaOld[i], v.RbOld[i]), loadRates<D>(ra, rb), dt);
     v.RaOld[i] = ra; // the rates at n+1 start the next step
     v.RbOld[i] = rb;
-    storeState(v, i, boundary ? boundaryDensityOnly(sPred, s, v.prm.eos.rho0) : s, !boundary);
+    storeState(v, i, boundary ? boundaryDensityOnly(sPred, s) : s, !boundary);
 }
 
 #undef SPH_FLUID_THREAD
