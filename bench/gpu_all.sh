@@ -50,13 +50,16 @@ for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; 
     sed -i -E 's/^  type: dynamic( .*)?$/  type: mdbc                     # mDBC (English et al. 2022): variant made by bench\/gpu_all.sh/' "cases/$c/system/sphSchemes"
     grep -q "type: mdbc" "cases/$c/system/sphSchemes" || echo "WARNING: $c: no boundaryForce type dynamic to replace"
 done
-# A name <case>-compensated runs a copy of cases/<case> whose Allrun exports SPHFOAM_COMPENSATED_POSITIONS=1
-# (the float positions with their low parts, bench/NOTES.md v16), beside the case as committed on the same card.
+# A name <case>-compensated (<case>-float) runs a copy of cases/<case> whose Allrun exports
+# SPHFOAM_COMPENSATED_POSITIONS=1 (0), which overrides the case's gpu.positions: the float positions with (without)
+# their low parts, bench/NOTES.md v16, beside the case as committed on the same card.
 for c in ${CASES2D-damBreakWallPressure hydrostaticTank} ${CASES3D-damBreak3D}; do
-    [[ $c == *-compensated && ! -d cases/$c ]] || continue
-    cp -a "cases/${c%-compensated}" "cases/$c"
-    sed -i '0,/^set -uo pipefail$/s//set -uo pipefail\nexport SPHFOAM_COMPENSATED_POSITIONS=1 # variant made by bench\/gpu_all.sh/' "cases/$c/Allrun"
-    grep -q "^export SPHFOAM_COMPENSATED_POSITIONS=1" "cases/$c/Allrun" || echo "WARNING: $c: no 'set -uo pipefail' line in Allrun"
+    [[ $c =~ ^(.+)-(compensated|float)$ && ! -d cases/$c ]] || continue
+    flag=1
+    [[ ${BASH_REMATCH[2]} == float ]] && flag=0
+    cp -a "cases/${BASH_REMATCH[1]}" "cases/$c"
+    sed -i "0,/^set -uo pipefail\$/s//set -uo pipefail\nexport SPHFOAM_COMPENSATED_POSITIONS=$flag # variant made by bench\/gpu_all.sh/" "cases/$c/Allrun"
+    grep -q "^export SPHFOAM_COMPENSATED_POSITIONS=$flag" "cases/$c/Allrun" || echo "WARNING: $c: no 'set -uo pipefail' line in Allrun"
 done
 # KEEP2D=1: the 2D validation runs keep their VTK states (Allvalidate without -light), e.g. to see which
 # particles of hydrostaticTank move (bench/NOTES.md, "Outcome of v16"); they come back in all.tgz.

@@ -21,8 +21,9 @@ TransportProperties readTransportProperties(const fs::path& caseDir) {
     t.c0Factor = d.number("c0Factor", t.c0Factor, Range::positive());
     t.alpha = d.number("alpha", t.alpha, Range::nonNegative());
     t.beta = d.number("beta", t.beta, Range::nonNegative());
-    t.viscosityModel = d.choice("viscosityModel", t.viscosityModel,
-                                {{"artificial", ViscosityModel::artificial}, {"laminar", ViscosityModel::laminar}});
+    t.viscosityModel =
+        d.choice("viscosityModel", t.viscosityModel,
+                 {{"artificial", ViscosityModel::artificial}, {"laminar", ViscosityModel::laminar}});
     t.nu = d.number("nu", t.nu, Range::nonNegative());
     d.finish();
     return t;
@@ -64,7 +65,8 @@ ControlDict readControlDict(const fs::path& caseDir) {
     if (c.minDeltaT > c.deltaT)
         throw d.error(d.has("minDeltaT") ? "minDeltaT" : "deltaT",
                       "minDeltaT must not exceed deltaT (the first step would already be a fault)");
-    c.maxOutOfDomainFraction = d.number("maxOutOfDomainFraction", c.maxOutOfDomainFraction, Range::closed(0, 1));
+    c.maxOutOfDomainFraction =
+        d.number("maxOutOfDomainFraction", c.maxOutOfDomainFraction, Range::closed(0, 1));
     d.finish();
     return c;
 }
@@ -83,11 +85,10 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
     s.neighbourSearch =
         d.choice("neighbourSearch", s.neighbourSearch,
                  {{"cellList", NeighbourSearch::cellList}, {"allPairs", NeighbourSearch::allPairs}});
-    s.integrator = d.choice(
-        "integrator", s.integrator,
-        {{"predictorCorrector", IntegratorType::predictorCorrector},
-         {"leapfrog", IntegratorType::leapfrog},
-         {"symplectic", IntegratorType::symplectic}});
+    s.integrator = d.choice("integrator", s.integrator,
+                            {{"predictorCorrector", IntegratorType::predictorCorrector},
+                             {"leapfrog", IntegratorType::leapfrog},
+                             {"symplectic", IntegratorType::symplectic}});
 
     Dictionary xsph = d.subDict("xsph");
     xsph.allowKeys({"epsilon"});
@@ -128,8 +129,10 @@ SphSchemes readSphSchemes(const fs::path& caseDir) {
     dd.finish();
 
     Dictionary gpu = d.subDict("gpu");
-    gpu.allowKeys({"verletSkin"});
+    gpu.allowKeys({"verletSkin", "positions"});
     s.verletSkin = gpu.number("verletSkin", s.verletSkin, Range::closed(0, 1));
+    s.compensatedPositions =
+        gpu.choice("positions", s.compensatedPositions, {{"float", false}, {"compensated", true}});
     gpu.finish();
 
     d.finish();

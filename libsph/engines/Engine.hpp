@@ -18,14 +18,15 @@ template <int D> struct EngineSettings {
     IntegratorType integrator = IntegratorType::predictorCorrector;
     NeighbourSearch neighbourSearch = NeighbourSearch::cellList;
     bool adjustTimeStep = true;
-    double maxCo = 0.2;        // -, CFL number
-    double deltaT = 1e-4;      // s, fixed step (or the first one when adjusting)
-    double maxDeltaT = 1e30;   // s
-    double minDeltaT = 1e-12;  // s, a step below this is a numerical fault
-    double rhoMinFactor = 0.5; // fault when rho < rhoMinFactor * rho0 ...
-    double rhoMaxFactor = 2.0; // ... or rho > rhoMaxFactor * rho0
-    double verletSkin = 0.1;   // -, skin as a fraction of the kernel radius (CUDA engine)
-    CaseMeta meta;             // domain used for the cell grid
+    double maxCo = 0.2;                // -, CFL number
+    double deltaT = 1e-4;              // s, fixed step (or the first one when adjusting)
+    double maxDeltaT = 1e30;           // s
+    double minDeltaT = 1e-12;          // s, a step below this is a numerical fault
+    double rhoMinFactor = 0.5;         // fault when rho < rhoMinFactor * rho0 ...
+    double rhoMaxFactor = 2.0;         // ... or rho > rhoMaxFactor * rho0
+    double verletSkin = 0.1;           // -, skin as a fraction of the kernel radius (CUDA engine)
+    bool compensatedPositions = false; // CUDA engine: float positions with float low parts (gpu.positions)
+    CaseMeta meta;                     // domain used for the cell grid
     // mDBC (params.boundary == BoundaryType::mdbc): the ghost node of every boundary particle, by id
     // (seed/GhostNodes.hpp; run/CaseSetup attaches it). Null otherwise; an engine throws at setState when a
     // boundary particle has none.

@@ -19,7 +19,8 @@ CaseDictionaries readCaseDictionaries(const std::filesystem::path& caseDir) {
 }
 
 template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& dicts, const CaseMeta& meta) {
-    if (meta.dx <= 0) throw Error("case metadata has no particle spacing; rerun sphSeed");
+    if (meta.dx <= 0)
+        throw Error("case metadata has no particle spacing; rerun sphSeed");
     EngineSettings<D> s;
     const double h = dicts.schemes.hOverDx * meta.dx;
     const auto& g = dicts.gravity.value;
@@ -36,7 +37,8 @@ template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& di
     p.lj.p1 = dicts.schemes.ljP1;
     p.lj.p2 = dicts.schemes.ljP2;
     p.lj.r0 = dicts.schemes.ljR0 ? *dicts.schemes.ljR0 : meta.dx;
-    for (int k = 0; k < D; ++k) p.g[k] = g[k];
+    for (int k = 0; k < D; ++k)
+        p.g[k] = g[k];
     applyPhysicsOptions(p, dicts.schemes, dicts.transport); // density diffusion, laminar viscosity, DBC
     s.integrator = dicts.schemes.integrator;
     s.neighbourSearch = dicts.schemes.neighbourSearch;
@@ -48,6 +50,7 @@ template <int D> EngineSettings<D> makeEngineSettings(const CaseDictionaries& di
     s.rhoMinFactor = dicts.control.rhoMinFactor;
     s.rhoMaxFactor = dicts.control.rhoMaxFactor;
     s.verletSkin = dicts.schemes.verletSkin;
+    s.compensatedPositions = dicts.schemes.compensatedPositions;
     s.meta = meta;
     return s;
 }

@@ -12,9 +12,12 @@ using namespace sph;
 
 namespace {
 
-// A run with SPHFOAM_COMPENSATED_POSITIONS set to 1 or 0 (read when the engine allocates, at setState).
-template <int D> test::EngineRun<D> runCuda(const test::LoadedCase<D>& c, long steps, bool compensated) {
-    setenv("SPHFOAM_COMPENSATED_POSITIONS", compensated ? "1" : "0", 1);
+// A run with SPHFOAM_COMPENSATED_POSITIONS set to 1 or 0 (read when the engine allocates, at setState), or
+// unset (env < 0), so that the case's gpu.positions decides.
+template <int D> test::EngineRun<D> runCuda(const test::LoadedCase<D>& c, long steps, int env) {
+    unsetenv("SPHFOAM_COMPENSATED_POSITIONS");
+    if (env >= 0)
+        setenv("SPHFOAM_COMPENSATED_POSITIONS", env == 1 ? "1" : "0", 1);
     std::string log;
     auto engine = makeEngine<D>(EngineChoice::cuda, c.settings, log);
     TimeState ts0;
@@ -73,7 +76,7 @@ template <int D> void expectSlowDriftKept(const std::filesystem::path& dir, Inte
     SPH_REQUIRE_GPU();
     const test::LoadedCase<D> c = driftingParticles<D>(dir, integ);
     const long steps = 2000;
-    const test::EngineRun<D> comp = runCuda(c, steps, true), plain = runCuda(c, steps, false);
+    const test::EngineRun<D> comp = runCuda(c, steps, 1), plain = runCuda(c, steps, 0);
     ParticleSet<D> exact = c.particles;
     for (std::size_t i = 0; i < exact.size(); ++i)
         for (int k = 0; k < D; ++k)
@@ -94,7 +97,7 @@ template <int D> void expectSlowDriftKept(const std::filesystem::path& dir, Inte
 TEST(CudaCompensated, GetStateReturnsTheDoublePositionsOfSetState) {
     SPH_REQUIRE_GPU();
     const auto c = test::loadCase<2>(test::sourceDir() / "cases/hydrostaticTank");
-    const test::EngineRun<2> comp = runCuda(c, 0, true), plain = runCuda(c, 0, false);
+    const test::EngineRun<2> comp = runCuda(c, 0, 1), plain = runCuda(c, 0, 0);
     const double eComp = maxPositionError(comp.ps, c.particles),
                  ePlain = maxPositionError(plain.ps, c.particles);
     std::printf("[compensated] set/get round trip: max position error %.3e m compensated, %.3e m plain\n",
@@ -102,6 +105,26 @@ TEST(CudaCompensated, GetStateReturnsTheDoublePositionsOfSetState) {
     // hi + float(x - hi) holds 48 of the 53 bits of x: ~1e-15 m at 1 m
     EXPECT_LT(eComp, 1e-13);
     EXPECT_GT(ePlain, 1e-10) << "the plain float positions were exact: the test no longer shows the loss";
+}
+
+// hydrostaticTank asks for `gpu.positions: compensated`; the variable, where set, overrides the case.
+TEST(CudaCompensated, TheCaseChoosesAndTheVariableOverrides) {
+    SPH_REQUIRE_GPU();
+    auto c = test::loadCase<2>(test::sourceDir() / "cases/hydrostaticTank");
+    ASSERT_TRUE(c.settings.compensatedPositions) << "cases/hydrostaticTank/system/sphSchemes: gpu.positions";
+    const double byCase = maxPositionError(runCuda(c, 0, -1).ps, c.particles);
+    const double overridden = maxPositionError(runCuda(c, 0, 0).ps, c.particles);
+    c.settings.compensatedPositions = false;
+    const double plainCase = maxPositionError(runCuda(c, 0, -1).ps, c.particles);
+    const double forced = maxPositionError(runCuda(c, 0, 1).ps, c.particles);
+    std::printf(
+        "[compensated] round trip: case compensated %.3e m, overridden by =0 %.3e m, case float %.3e m, "
+        "forced by =1 %.3e m\n",
+        byCase, overridden, plainCase, forced);
+    EXPECT_LT(byCase, 1e-13);
+    EXPECT_GT(overridden, 1e-10);
+    EXPECT_GT(plainCase, 1e-10);
+    EXPECT_LT(forced, 1e-13);
 }
 
 TEST(CudaCompensated, SlowDriftAccumulatesPredictorCorrector2D) {

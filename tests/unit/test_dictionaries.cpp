@@ -51,6 +51,7 @@ TEST(Dictionaries, ReadsDamBreakObstacle) {
     ASSERT_TRUE(s.ljR0.has_value());
     EXPECT_DOUBLE_EQ(*s.ljR0, 0.125);
     EXPECT_DOUBLE_EQ(s.verletSkin, 0.1);
+    EXPECT_FALSE(s.compensatedPositions); // gpu.positions: float
 }
 
 TEST(Dictionaries, NonDefaultValuesAndSpellings) {
@@ -241,6 +242,13 @@ TEST(Dictionaries, SchemesRanges) {
     EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 2, "boundaryForce.r0", "must be > 0");
     sc.write(kSchemes, "gpu:\n  verletSkin: -0.1\n");
     EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 2, "gpu.verletSkin", "must be in [0, 1]");
+    sc.write(kSchemes, "gpu:\n  positions: compensated\n");
+    EXPECT_TRUE(readSphSchemes(sc.dir()).compensatedPositions);
+    sc.write(kSchemes, "gpu:\n  positions: float\n");
+    EXPECT_FALSE(readSphSchemes(sc.dir()).compensatedPositions);
+    sc.write(kSchemes, "gpu:\n  positions: compensate\n");
+    EXPECT_INPUT_ERROR(readSphSchemes(sc.dir()), kSchemes, 2, "gpu.positions",
+                       "unknown value 'compensate', did you mean 'compensated'?");
 }
 
 TEST(Dictionaries, TransportPropertiesChecks) {

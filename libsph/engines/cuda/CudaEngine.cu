@@ -121,7 +121,7 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), either the
     // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog), and the positions' low
     // parts (8 B in 2D, 16 B in 3D): 112 or 120 B, plus the cell table (4 B per cell).
-    const std::size_t loBytes = compensatedPositions() ? sizeof(PosLo<D>) : 0;
+    const std::size_t loBytes = compensatedPositions(s_.compensatedPositions) ? sizeof(PosLo<D>) : 0;
     std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32 + loBytes) + C * 4 + tiles * 4 + sizeof(Control);
     std::size_t freeB = 0, totalB = 0;
     SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
@@ -317,12 +317,15 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     SPH_CUDA_LAUNCH("cell sort");
 }
 
-// SPHFOAM_COMPENSATED_POSITIONS=1: the float positions with their low parts (v16, bench/NOTES.md); 0 or
-// unset: the plain float update. Off by default: on an H100 it fixed hydrostaticTank's probe pressure but not
-// its late growth of the velocities (bench/NOTES.md, "Outcome of v16"); read at each engine allocation.
-bool compensatedPositions() {
+// The float positions with their low parts (v16, bench/NOTES.md) where the case asks for them
+// (`gpu.positions: compensated`) or SPHFOAM_COMPENSATED_POSITIONS=1; the plain float update where it does not
+// or SPHFOAM_COMPENSATED_POSITIONS=0 (the variable, for A/B runs, overrides the case). Read at each
+// allocation.
+bool compensatedPositions(bool caseWants) {
     const char* env = std::getenv("SPHFOAM_COMPENSATED_POSITIONS");
-    return env && std::atoi(env) == 1;
+    if (env && *env)
+        return std::atoi(env) == 1;
+    return caseWants;
 }
 
 template <int D> void CudaEngine<D>::enqueueStep() {

@@ -15,8 +15,9 @@ struct CaptureBuffers; // CudaStateCapture.cu: the snapshot and pinned buffers o
 
 // -parallel: whether CUDA ranks overlap the halo exchange with the interior forces (CudaHaloOverlap.cu).
 bool haloOverlapWanted(int ranks);
-// Whether the engine keeps the positions' low parts (SPHFOAM_COMPENSATED_POSITIONS; CudaEngine.cu).
-bool compensatedPositions();
+// Whether the engine keeps the positions' low parts: the case's choice (gpu.positions), unless
+// SPHFOAM_COMPENSATED_POSITIONS=0|1 overrides it (CudaEngine.cu).
+bool compensatedPositions(bool caseWants);
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.
