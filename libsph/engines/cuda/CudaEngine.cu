@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fmt/format.h>
 
 namespace sph::cuda {
@@ -35,6 +36,9 @@ template <int D> SphParams<D, float> toFloat(const SphParams<D, double>& p) {
     f.viscosity = p.viscosity;
     f.nu0 = float(p.nu0);
     f.boundary = p.boundary;
+    // mDBC's floor and switch limits as the case sets them (until session 14 the float defaults were kept, so
+    // the GPU ignored boundaryForce.determinantLimit / kernelSumLimit and floored at 1000 kg/m^3, not rho0)
+    f.mdbc = {float(p.mdbc.rho0), float(p.mdbc.determinantLimit), float(p.mdbc.kernelSumLimit)};
     return f;
 }
 } // namespace
@@ -323,9 +327,9 @@ template <int D> void CudaEngine<D>::enqueueSort() {
 // allocation.
 bool compensatedPositions(bool caseWants) {
     const char* env = std::getenv("SPHFOAM_COMPENSATED_POSITIONS");
-    if (env && *env)
-        return std::atoi(env) == 1;
-    return caseWants;
+    if (env && (std::strcmp(env, "0") == 0 || std::strcmp(env, "1") == 0))
+        return env[0] == '1';
+    return caseWants; // unset, or not 0 or 1
 }
 
 template <int D> void CudaEngine<D>::enqueueStep() {

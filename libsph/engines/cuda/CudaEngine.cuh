@@ -90,8 +90,8 @@ template <int D> class CudaEngine final : public Engine<D> {
     ParticleSet<D> haloCandidates();
     // The host particles of the owned entries with setState indices haloSent_, gathered from pinned memory.
     ParticleSet<D> candidatesFromPinned(std::size_t count);
-    // The halo's rows into the pinned buffers from entry `first` on (x and rho, v, e; P/rho^2 is formed on
-    // the device): both refresh paths upload them from there.
+    // The halo's rows into the pinned buffers from entry `first` on (x and rho - rho0, v, e; P/rho^2 is
+    // formed on the device): both refresh paths upload them from there.
     void packHaloRows(const ParticleSet<D>& halo, std::size_t first);
     void allocateHaloScratch();
     void ensureCapacity(int entries);

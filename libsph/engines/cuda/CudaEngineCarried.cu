@@ -20,14 +20,22 @@ struct DomainBounds {
     double lo[3], hi[3]; // m
 };
 
-// Counts the fluid particles outside the domain. The comparison is in double, on the float positions widened,
-// so it agrees with the host-side removal in the solver, which sees the same values after getState.
+// Counts the fluid particles outside the domain. The comparison is in double, on the float positions widened
+// plus their low parts where kept (as StateUnpack.cuh forms them), so it agrees with the host-side removal in
+// the solver, which sees the same values after getState.
 template <int D> __global__ void kCountOutsideDomain(DeviceView<D> v, DomainBounds b, unsigned* count) {
     const int i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= v.n || (v.slot[i] & (kBoundaryBit | kHaloBit)))
         return;
     const float4 a = v.A[i];
-    const double x[3] = {a.x, a.y, a.z};
+    double x[3] = {a.x, a.y, a.z};
+    if (v.xlo) {
+        const PosLo<D> lo = v.xlo[i];
+        x[0] += double(lo.x);
+        x[1] += double(lo.y);
+        if constexpr (D == 3)
+            x[2] += double(lo.z);
+    }
     if (outsideDomain<D>(b.lo, b.hi, x))
         atomicAdd(count, 1u);
 }

@@ -84,7 +84,9 @@ __global__ void kGatherSelected(const unsigned* count, const std::uint32_t* sele
 }
 
 // P/rho^2 of the halo entries, on the device as their owners compute it (storeState), so that a halo copy
-// carries the same bits as the original.
+// carries the same bits as the original. (The density deviation travels through the host as the double
+// rho0 + drho, which holds every float drho exactly except those below 2^-20 kg/m^3 in magnitude, rounded
+// there to 2^-44 kg/m^3: a pressure difference of ~1e-10 Pa.)
 template <int D> __global__ void kHaloPressure(DeviceView<D> v, int from) {
     const int k = from + blockIdx.x * blockDim.x + threadIdx.x;
     if (k >= v.n)

@@ -65,7 +65,7 @@ template <int D> struct DeviceView {
     float4* B; // vx, vy, vz, P/rho^2
     float* e;  // specific internal energy
     // m: the positions' low parts, x = A.xyz + xlo exactly (compensated update, v16); null (the plain float
-    // update) unless SPHFOAM_COMPENSATED_POSITIONS=1
+    // update) unless the case asks for `gpu.positions: compensated` or SPHFOAM_COMPENSATED_POSITIONS=1
     PosLo<D>* xlo;
     std::uint32_t* slot;
     float4* Ra;    // rates: dv/dt (xyz), drho/dt
