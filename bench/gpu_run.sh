@@ -72,6 +72,8 @@ if has mpi; then
   # CUDA engine, then the cost of decomposing on one GPU: damBreak3D (dx = 0.01 m) for 0.02 s, serial and
   # -parallel on 1 and 2 ranks (steps/s from the logs).
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=4
+  # run as a later stage (bench/gpu_all.sh extra stages), the build stage above did not build the MPI tests
+  [[ -x $B/tests/mpi/sphMpiTests ]] || cmake --build $B -j16 --target sphMpiTests >> "$OUTDIR/build.log" 2>&1 || grep -E "error" "$OUTDIR/build.log" | head -20
   timeout 300 mpirun --oversubscribe -np 2 $B/tests/mpi/sphMpiTests --gtest_filter='ParallelCuda.*' 2>&1 | tee "$OUTDIR/mpi-cuda-tests.log" | grep -E "CUDA ranks|OK|FAILED|PASSED|SKIPPED|Failure|Expected|Which is|actual" | head -30
   # MPI_TIMING=0: the tests only
   if [[ ${MPI_TIMING:-1} != 0 ]]; then
