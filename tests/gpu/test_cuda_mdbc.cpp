@@ -65,6 +65,17 @@ TEST(CudaEngine, AgreesWithCpuMdbcHydrostaticTank) {
     expectMdbcAgreement(withMdbc<2>(test::sourceDir() / "cases/hydrostaticTank"), 300, "hydrostaticTank 2D");
 }
 
+// The case's mDBC limits reach the GPU (until session 14 its parameters kept the defaults whatever
+// boundaryForce said): with determinantLimit 10, above any |det| of the corrected system, every wall particle
+// takes the Shepard density on both engines; a GPU left on 1e-3 would extrapolate, ~2e-3 rho0 away
+// (Mdbc.TheDeterminantLimitChangesTheWallDensities, CPU engine, dx = 0.05 m: 2.0e-3 after 100 steps).
+TEST(CudaEngine, AgreesWithCpuMdbcAtTheCasesLimits) {
+    SPH_REQUIRE_GPU();
+    auto c = withMdbc<2>(test::sourceDir() / "cases/hydrostaticTank");
+    c.settings.params.mdbc.determinantLimit = 10;
+    expectMdbcAgreement(c, 300, "hydrostaticTank 2D, Shepard walls");
+}
+
 // The Martin & Moyce column (box corners, the surge on a dry floor), with the symplectic integrator.
 TEST(CudaEngine, AgreesWithCpuMdbcDamBreak2D) {
     SPH_REQUIRE_GPU();

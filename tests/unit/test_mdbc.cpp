@@ -315,3 +315,32 @@ TEST(Mdbc, TankAtRestHydrostaticWithoutGap) {
     EXPECT_GT(r.gap, 0.4 * dx);
     EXPECT_LT(r.maxSpeed, 0.08 * std::sqrt(g * H));
 }
+
+// boundaryForce.determinantLimit is a real choice: with 10 (above every |det| of the corrected system, so
+// every wall particle takes the Shepard density) the wall densities after 100 steps differ from the default
+// 1e-3's (extrapolation wherever the support is not truncated) by more than 1e-3 rho0, ten times the 1e-4
+// that CudaEngine.AgreesWithCpuMdbcAtTheCasesLimits allows between the engines, so that GPU test would catch
+// a GPU that ignored the case's limit (measured: 2.0e-3).
+TEST(Mdbc, TheDeterminantLimitChangesTheWallDensities) {
+    SeededCase<2> c = restingTank(0.05, 0.5, 0.6, BoundaryType::mdbc, false);
+    auto wallDensities = [&](double limit) {
+        c.settings.params.mdbc.determinantLimit = limit;
+        CpuEngine<2> eng(c.settings);
+        eng.setState(c.particles, TimeState{});
+        const AdvanceResult res = eng.advance(1e9, 100);
+        EXPECT_FALSE(res.fault) << res.faultMessage;
+        ParticleSet<2> ps;
+        TimeState ts;
+        eng.getState(ps, ts);
+        return ps;
+    };
+    const ParticleSet<2> a = wallDensities(1e-3), b = wallDensities(10);
+    const double rho0 = c.settings.params.eos.rho0;
+    double maxDiff = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a.kind[i] == ParticleKind::boundary)
+            maxDiff = std::max(maxDiff, std::abs(a.rho[i] - b.rho[i]) / rho0);
+    std::printf("mDBC determinantLimit 1e-3 against 10: max wall |drho| / rho0 = %.3e after 100 steps\n",
+                maxDiff);
+    EXPECT_GT(maxDiff, 1e-3);
+}
