@@ -50,8 +50,8 @@ struct ControlDict {
     double rhoMinFactor = 0.5; // -, a fluid density below rhoMinFactor * rho0 is a fault, in (0, 1)
     double rhoMaxFactor = 2.0; // -, a fluid density above rhoMaxFactor * rho0 is a fault, > 1
     double minDeltaT = 1e-9;   // s, a time step below this is a fault (must not exceed deltaT)
-    double maxOutOfDomainFraction =
-        0.01; // -, stop when more of the initial fluid than this has left the domain
+    // -, stop when more of the initial fluid than this has left the domain
+    double maxOutOfDomainFraction = 0.01;
 };
 
 enum class NeighbourSearch { cellList, allPairs };
@@ -92,7 +92,8 @@ struct BoundaryShape {
     Box box;                    // for type box: the outline (2D) or the surface (3D) is seeded
     std::vector<Point3> points; // for type polyline (2D only): vertices joined by straight segments
     double spacing = 0;         // m, boundary-particle spacing (also the distance between layers)
-    int layers = 1; // -, rows of boundary particles (dynamic boundaries need the kernel support, 2h)
+    // -, rows of boundary particles (dynamic boundaries need the kernel support, 2h)
+    int layers = 1;
     LayerSide layerSide = LayerSide::outside; // box: outside | inside; polyline: left | right (no default)
     bool openTop = false;                     // box only: leave out the top face (y = max), an open tank
 };
@@ -105,8 +106,8 @@ struct SeedDict {
     std::vector<Box> fluidBlocks; // m
     std::vector<BoundaryShape> boundaries;
     bool hydrostatic = true; // hydrostatic initial pressure P = rho0 g (H - y)
-    bool hydrostaticBoundaries =
-        false; // boundary particles too (dynamic boundaries), P = rho0 g max(0, H - y)
+    // boundary particles too (dynamic boundaries), P = rho0 g max(0, H - y)
+    bool hydrostaticBoundaries = false;
     std::optional<double> freeSurface; // m, level of the free surface; default: top of the highest block
 };
 
