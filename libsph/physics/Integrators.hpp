@@ -20,9 +20,9 @@ template <int D, class T> struct Kinematics {
 };
 
 // Predictor-corrector of Monaghan 1994 (sec. 5, after Monaghan 1989): two rate evaluations per step.
-//   predict: q_{n+1/2} = q_n + dt/2 (dq/dt)_n                      for q = v, rho, e;  x with the XSPH
-//   velocity correct: q_{n+1/2} = q_n + dt/2 (dq/dt)_{n+1/2};   q_{n+1} = 2 q_{n+1/2} - q_n = q_n + dt
-//   (dq/dt)_{n+1/2}
+//   predict: q_{n+1/2} = q_n + dt/2 (dq/dt)_n   for q = v, rho, e; x with the XSPH velocity
+//   correct: q_{n+1/2} = q_n + dt/2 (dq/dt)_{n+1/2},
+//            q_{n+1} = 2 q_{n+1/2} - q_n = q_n + dt (dq/dt)_{n+1/2}
 template <int D, class T>
 SPH_HD Kinematics<D, T> pcPredict(const Kinematics<D, T>& s0, const ParticleRates<D, T>& r, T dt) {
     T hdt = T(0.5) * dt;
