@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -171,11 +171,32 @@ if has targets; then
   log targets
   # The four scaling targets of issue 3 at the defaults as committed, two rounds, with a round of compensated
   # positions between them (SPHFOAM_COMPENSATED_POSITIONS=1: the cost of v16, off by default until measured).
-  for round in 1 compensated 2; do
+  # A round with the fused leapfrog step (SPHFOAM_FUSED_LEAPFROG=1, bench/NOTES.md v18) comes last.
+  for round in 1 compensated 2 fused; do
     c=0; [[ $round == compensated ]] && c=1
-    echo "2D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-    echo "3D round $round: $(SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    f=0; [[ $round == fused ]] && f=1
+    echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
+fi
+if has fused; then
+  log fused
+  # The leapfrog corrector fused with the next drift (SPHFOAM_FUSED_LEAPFROG=1, bench/NOTES.md v18) against the
+  # separate kernels, alternating, two rounds each, at the target sizes; then its bit-identity tests and
+  # memcheck and racecheck over them.
+  for round in separate fused separate fused; do
+    f=0; [[ $round == fused ]] && f=1
+    echo "2D $round: $(SPHFOAM_FUSED_LEAPFROG=$f $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D $round: $(SPHFOAM_FUSED_LEAPFROG=$f $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done 2>&1 | tee "$OUTDIR/fused.log"
+  $B/tests/sphGpuTests --gtest_filter='CudaFusedLeapfrog.*' 2>&1 | tee "$OUTDIR/fused-tests.log" | grep -E "fused leapfrog|OK|FAILED|Expected|Which is|actual" | head -20
+  # racecheck on the short fault test only (~30 steps a run): its host memory grows with the launches checked
+  for tool in memcheck racecheck; do
+    filter='CudaFusedLeapfrog.AFault*'
+    [[ $tool == memcheck ]] && filter='CudaFusedLeapfrog.EqualsTheSeparateKernels2D:CudaFusedLeapfrog.AFault*'
+    compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-fused.log" 2>&1
+    echo "$tool fused rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-fused.log" | tail -1)"
+  done
 fi
 if has skin; then
   log skin

@@ -2,6 +2,7 @@
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
 #include "engines/cuda/CudaEngineFactory.hpp"
+#include "engines/cuda/FusedLeapfrogKernels.cuh"
 #include "engines/cuda/StateUnpack.cuh"
 #include <algorithm>
 #include <cmath>
@@ -270,6 +271,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
             threadsPerParticle_ = t;
     }
     setupNeighbourList(); // the one-thread force kernel of the serial engine (CudaNeighbourList.cu)
+    fusedLeapfrog_ = s_.integrator == IntegratorType::leapfrog && !halo_ && fusedLeapfrogWanted();
     if (!halo_)
         buildGraph(); // -parallel steps are launched one by one (advanceDecomposed)
 }
@@ -332,6 +334,14 @@ bool compensatedPositions(bool caseWants) {
     return caseWants; // unset, or not 0 or 1
 }
 
+// The leapfrog corrector fused with the next drift (FusedLeapfrogKernels.cuh, bench/NOTES.md v18) where
+// SPHFOAM_FUSED_LEAPFROG=1; the separate kernels otherwise. Serial engine only (-parallel launches its
+// kernels one by one). Read at each setState.
+bool fusedLeapfrogWanted() {
+    const char* env = std::getenv("SPHFOAM_FUSED_LEAPFROG");
+    return env && std::strcmp(env, "1") == 0;
+}
+
 template <int D> void CudaEngine<D>::enqueueStep() {
     if (s_.integrator !=
         IntegratorType::leapfrog) { // predictorCorrector or symplectic (kPredictPC/kCorrectPC)
@@ -350,8 +360,13 @@ template <int D> void CudaEngine<D>::enqueueStep() {
         kDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
         enqueueMdbc();
         enqueueForce(v_.Ra, v_.Rb, 1, 0); // its dt limit serves the next step
-        kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
-        kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
+        if (fusedLeapfrog_) { // the skin rule and the next step's start, then this corrector and that drift
+            kPlanNextStep<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step);
+            kCorrectDriftLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+        } else {
+            kCorrectLeapfrog<D><<<blocks(n_), kBlock, 0, stream_>>>(v_);
+            kSkinCheck<<<1, 1, 0, stream_>>>(v_.ctrl, v_.step.skinHalf);
+        }
     }
     SPH_CUDA_LAUNCH("step kernels");
 }
@@ -377,7 +392,14 @@ __global__ void kBeginAdvance(Control* c, double tTarget, int maxSteps) {
 template <int D> Control CudaEngine<D>::readControl() {
     SPH_CUDA(cudaMemcpyAsync(hostCtrl_, v_.ctrl, sizeof(Control), cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaStreamSynchronize(stream_));
-    return *hostCtrl_;
+    Control c = *hostCtrl_;
+    if (c.fault &&
+        c.predrifted) { // the fused leapfrog had begun the next step: the fault is the step before's
+        c.step -= 1;
+        c.stepsThisCall -= 1;
+        c.t = c.tPrev;
+    }
+    return c;
 }
 
 template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSteps) {

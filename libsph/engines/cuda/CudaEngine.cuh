@@ -18,6 +18,8 @@ bool haloOverlapWanted(int ranks);
 // Whether the engine keeps the positions' low parts: the case's choice (gpu.positions), unless
 // SPHFOAM_COMPENSATED_POSITIONS=0|1 overrides it (CudaEngine.cu).
 bool compensatedPositions(bool caseWants);
+// SPHFOAM_FUSED_LEAPFROG=1: the leapfrog corrector fused with the next drift (CudaEngine.cu).
+bool fusedLeapfrogWanted();
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.
@@ -140,6 +142,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     cudaStream_t stream_ = nullptr;
     cudaGraphExec_t graph_ = nullptr;
     int stepsPerGraph_ = 25;
+    bool fusedLeapfrog_ = false; // the serial leapfrog step through FusedLeapfrogKernels.cuh
     int threadsPerParticle_ = 1;
     std::vector<void*> allocations_;
     Control* hostCtrl_ = nullptr; // pinned

@@ -33,6 +33,13 @@ struct Control {
     long long step;       // steps since the start of the run
     int stepsThisCall;
     int maxSteps;
+    // fused leapfrog (FusedLeapfrogKernels.cuh): predrifted = 1 while the state holds the drift of step
+    // `step`, begun by kPlanNextStep inside the step before (dtNext its dt, tPrev the time before it);
+    // correctDue = 1 when the step whose force was just evaluated is running, so the fused kernel corrects it
+    int predrifted;
+    int correctDue;
+    float dtNext; // s
+    double tPrev; // s
 };
 
 enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, kFaultDeltaT = 3 };

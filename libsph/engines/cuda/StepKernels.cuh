@@ -188,35 +188,62 @@ __global__ void __launch_bounds__(kForceBlock)
         atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
+// The step after the current one, as kComputeDt takes it: 0 when the advance is over (the target or the step
+// limit reached), -1 when the stable step is below the floor, else 1 with *dt the step to take (landed on
+// tTarget exactly when it would overshoot it or leave a sliver) and *t the time it ends at.
+__device__ __forceinline__ int plannedStep(const Control* c, const StepSettings& s, float* dt, double* t) {
+    const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
+    if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps)
+        return 0;
+    const float dtMin = __uint_as_float(c->dtMinBits);
+    float d = s.adjustTimeStep ? fminf(s.maxCo * dtMin, s.maxDeltaT) : s.fixedDt;
+    *dt = d;
+    if (!(d >= s.minDeltaT))
+        return -1;
+    const double remaining = c->tTarget - c->t;
+    if (double(d) > remaining || remaining - double(d) < 0.01 * double(d)) {
+        *dt = float(remaining);
+        *t = c->tTarget;
+    } else {
+        *t = c->t + double(d);
+    }
+    return 1;
+}
+
+// Takes the planned step: the stability minimum is consumed and the counters advance.
+__device__ __forceinline__ void beginStep(Control* c, double t) {
+    c->dtMinBits = __float_as_uint(FLT_MAX);
+    c->t = t;
+    c->step += 1;
+    c->stepsThisCall += 1;
+    c->ratesValid = 1;
+}
+
 // One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
-// and stops the advance when the target or the step limit is reached.
+// and stops the advance when the target or the step limit is reached. A step that the fused leapfrog kernel
+// has begun already (kPlanNextStep, FusedLeapfrogKernels.cuh) only takes its dt.
 static __global__ void kComputeDt(Control* c, StepSettings s) {
     if (halted(c))
         return;
-    const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
-    if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps) {
+    if (c->predrifted) {
+        c->dt = c->dtNext;
+        return;
+    }
+    float dt = 0.f;
+    double t = c->t;
+    const int plan = plannedStep(c, s, &dt, &t);
+    if (plan == 0) {
         c->done = 1;
         return;
     }
-    float dtMin = __uint_as_float(c->dtMinBits);
-    c->dtMinBits = __float_as_uint(FLT_MAX);
-    float dt = s.adjustTimeStep ? fminf(s.maxCo * dtMin, s.maxDeltaT) : s.fixedDt;
-    if (!(dt >= s.minDeltaT)) {
+    if (plan < 0) {
+        c->dtMinBits = __float_as_uint(FLT_MAX);
         c->fault = kFaultDeltaT;
         c->faultValue = dt;
         return;
     }
-    double remaining = c->tTarget - c->t;
-    if (double(dt) > remaining || remaining - double(dt) < 0.01 * double(dt)) {
-        c->dt = float(remaining);
-        c->t = c->tTarget;
-    } else {
-        c->dt = dt;
-        c->t += double(dt);
-    }
-    c->step += 1;
-    c->stepsThisCall += 1;
-    c->ratesValid = 1;
+    c->dt = dt;
+    beginStep(c, t);
 }
 
 template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const DeviceView<D>& v, int i) {
@@ -224,15 +251,10 @@ template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const
     return {xyz<D>(a), xyz<D>(b), a.w, v.e[i]};
 }
 
-// Stores the state, the pressure that goes with it, and flags a fault or a needed re-sort.
+// Flags a fault for a state at the end of a step: a non-finite value or a density outside the band.
 template <int D>
-__device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
-                                           bool finalOfStep) {
-    v.A[i] = pack<D>(s.x, s.drho); // the rows carry rho - rho0 (Integrators.hpp, Kinematics)
-    v.B[i] = pack<D>(s.v, pressureOverRho2OfDeviation(v.prm.eos, s.drho));
-    v.e[i] = s.e;
-    if (!finalOfStep)
-        return;
+__device__ __forceinline__ void checkFinalState(const DeviceView<D>& v, int i,
+                                                const Kinematics<D, float>& s) {
     const float rho = v.prm.eos.rho0 + s.drho;
     bool finite = isfinite(s.drho) && isfinite(s.e);
     for (int k = 0; k < D; ++k)
@@ -242,6 +264,17 @@ __device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const 
         v.ctrl->faultSlot = int(v.slot[i] & kSlotIndexMask);
         v.ctrl->faultValue = rho;
     }
+}
+
+// Stores the state, the pressure that goes with it, and flags a fault or a needed re-sort.
+template <int D>
+__device__ __forceinline__ void storeState(const DeviceView<D>& v, int i, const Kinematics<D, float>& s,
+                                           bool finalOfStep) {
+    v.A[i] = pack<D>(s.x, s.drho); // the rows carry rho - rho0 (Integrators.hpp, Kinematics)
+    v.B[i] = pack<D>(s.v, pressureOverRho2OfDeviation(v.prm.eos, s.drho));
+    v.e[i] = s.e;
+    if (finalOfStep)
+        checkFinalState(v, i, s);
 }
 
 // The largest distance any particle moved in this step, for the Verlet-skin rule (kSkinCheck). A warp's
@@ -345,6 +378,8 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
 
 template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
+    if (v.ctrl->predrifted) // the fused kernel of the last step drifted already (FusedLeapfrogKernels.cuh)
+        return;
     const Kinematics<D, float> s0 = loadState(v, i);
     Kinematics<D, float> s = leapfrogDriftPredict(positionedAt(s0, driftOrigin(v, s0.x)),
                                                   loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);

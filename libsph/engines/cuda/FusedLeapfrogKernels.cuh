@@ -1,0 +1,87 @@
+#pragma once
+// Leapfrog with the corrector of step n and the drift of step n+1 in one kernel (SPHFOAM_FUSED_LEAPFROG=1,
+// bench/NOTES.md v18). The separate kernels move 296 B per particle-step (drift 108, corrector 188); the
+// fused one reads the corrector's 104 B and writes its 68 B once, for 172 B, because the drift of step n+1
+// starts from the corrected state of step n while it is still in registers. The arithmetic is that of
+// kCorrectLeapfrog followed by kDriftLeapfrog, call for call, so the states are the same bit for bit (GPU
+// test CudaFusedLeapfrog.*).
+//
+// What makes the drift of step n+1 legal inside step n is decided by kPlanNextStep, after the force
+// evaluation of step n, from what kSkinCheck and the next kComputeDt would decide: no fault, no re-sort due
+// (the skin rule of step n), neither the target nor the step limit reached, and a stable step above the
+// floor. Then it begins step n+1 as kComputeDt would (counters, time, the step in dtNext) and sets
+// predrifted, which makes the fused kernel drift and the next step's kComputeDt and kDriftLeapfrog stand
+// aside. Otherwise the next step starts as without fusion: a sort, the end of the advance or the floor fault
+// all come from its kComputeDt after this step's correction. So an advance still ends on a corrected state,
+// and no sort ever sees a drifted one.
+#include "engines/cuda/StepKernels.cuh"
+
+namespace sph::cuda {
+
+// One thread, after the force evaluation of a leapfrog step, in place of kSkinCheck (see the file comment).
+// correctDue tells the fused kernel that this step is running: a halt set here (the re-sort) must not stop
+// its correction, whereas a halt from before (an earlier re-sort, the end of the advance) must.
+static __global__ void kPlanNextStep(Control* c, StepSettings s) {
+    if (halted(c)) { // predrifted stays as it is: after a fault it says which step the fault belongs to
+        c->correctDue = 0;
+        return;
+    }
+    c->correctDue = 1;
+    c->predrifted = 0;
+    // the Verlet-skin rule of kSkinCheck, on the moves of this step's drift
+    const float m = __uint_as_float(c->maxMoveBits);
+    c->maxMoveBits = 0u;
+    c->sinceSort += m;
+    if (c->sinceSort + 2.f * m > s.skinHalf) {
+        c->needSort = 1;
+        return;
+    }
+    float dt = 0.f;
+    double t = c->t;
+    if (plannedStep(c, s, &dt, &t) != 1)
+        return; // the end of the advance or the floor fault: the next kComputeDt says so
+    c->tPrev = c->t;
+    c->dtNext = dt;
+    beginStep(c, t);
+    c->predrifted = 1;
+}
+
+// The corrector of this step (kCorrectLeapfrog), then, where kPlanNextStep began the next step, its drift
+// (kDriftLeapfrog) from the corrected state in registers.
+template <int D> __global__ void kCorrectDriftLeapfrog(DeviceView<D> v) {
+    const Control* c = v.ctrl;
+    if (!c->correctDue || c->fault)
+        return;
+    const int i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= v.n)
+        return;
+    const std::uint32_t slot = v.slot[i];
+    const bool boundary = slot & kBoundaryBit;
+    if ((slot & kHaloBit) || (boundary && v.prm.boundary != BoundaryType::dynamic))
+        return;
+    const float dt = c->dt;
+    const float4 ra = v.Ra[i], rb = v.Rb[i];
+    const ParticleRates<D, float> rNew = loadRates<D>(ra, rb);
+    const Kinematics<D, float> sPred = loadState(v, i);
+    Kinematics<D, float> s = leapfrogCorrect(sPred, loadRates<D>(v.RaOld[i], v.RbOld[i]), rNew, dt);
+    v.RaOld[i] = ra; // the rates at n+1 start the next step
+    v.RbOld[i] = rb;
+    if (boundary)
+        s = boundaryDensityOnly(sPred, s);
+    if (!c->predrifted) {
+        storeState(v, i, s, !boundary);
+        return;
+    }
+    if (!boundary)
+        checkFinalState(v, i, s);
+    Kinematics<D, float> sNext = leapfrogDriftPredict(positionedAt(s, driftOrigin(v, s.x)), rNew, c->dtNext);
+    if (boundary) {
+        storeState(v, i, boundaryDensityOnly(s, sNext), false);
+        return;
+    }
+    const float moved = advancePosition(v, i, s.x, sNext.x);
+    storeState(v, i, sNext, false);
+    reportMove(v.ctrl, moved);
+}
+
+} // namespace sph::cuda
