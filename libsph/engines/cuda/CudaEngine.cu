@@ -276,53 +276,6 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
         buildGraph(); // -parallel steps are launched one by one (advanceDecomposed)
 }
 
-template <int D> void CudaEngine<D>::enqueueSort() {
-    const int n = n_, C = numCells_;
-    char* scratch = (char*)v_.Ra; // rates are dead at the start of a step: reuse them as sort scratch
-    auto* cellOf = (std::uint32_t*)scratch;
-    auto* rank = cellOf + n;
-    auto* perm = rank + n;
-    auto* tmp1 = perm + n;
-    auto* tmp4 = (float4*)(scratch + 16 * std::size_t(n));
-    const int tiles = scanTiles((long long)C + 1);
-    kSortClear<<<std::min(blocks((long long)C + 1), 4096), kBlock, 0, stream_>>>(v_.ctrl, v_.cellStart,
-                                                                                 C + 1);
-    kSortAssign<D><<<blocks(n), kBlock, 0, stream_>>>(v_, cellOf, rank);
-    kScanTilesInPlace<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
-    kScanTileSums<<<1, kScanThreads, 0, stream_>>>(v_.ctrl, v_.scanTileSum, tiles);
-    kAddTileOffsets<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
-    kSortScatter<D><<<blocks(n), kBlock, 0, stream_>>>(v_, cellOf, rank, perm);
-    kSortWithinCells<D><<<blocks(C), kBlock, 0, stream_>>>(v_, perm, C);
-    auto permute4 = [&](float4* a, float4* also) {
-        kGather<float4><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp4);
-        kCopyBack<float4><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmp4, a, also);
-    };
-    auto permute1 = [&](std::uint32_t* a) {
-        kGather<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, a, tmp1);
-        kCopyBack<std::uint32_t><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmp1, a, nullptr);
-    };
-    permute4(v_.A, nullptr);
-    permute4(v_.B, nullptr);
-    if (v_.xlo) {
-        auto* tmpLo = (PosLo<D>*)tmp4;
-        kGather<PosLo<D>><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, perm, v_.xlo, tmpLo);
-        kCopyBack<PosLo<D>><<<blocks(n), kBlock, 0, stream_>>>(v_.ctrl, n, tmpLo, v_.xlo, nullptr);
-    }
-    permute1((std::uint32_t*)v_.e);
-    permute1(v_.slot);
-    if (v_.RaOld) {
-        permute4(v_.RaOld, nullptr);
-        permute4(v_.RbOld, nullptr);
-    }
-    if (halo_ && v_.A0) { // -parallel sorts between the predictor and the corrector too
-        permute4(v_.A0, nullptr);
-        permute4(v_.V0, nullptr);
-    }
-    enqueueNeighbourList(); // in the new order, before kSortDone ends the sort
-    kSortDone<<<1, 1, 0, stream_>>>(v_.ctrl);
-    SPH_CUDA_LAUNCH("cell sort");
-}
-
 // The float positions with their low parts (v16, bench/NOTES.md) where the case asks for them
 // (`gpu.positions: compensated`) or SPHFOAM_COMPENSATED_POSITIONS=1; the plain float update where it does not
 // or SPHFOAM_COMPENSATED_POSITIONS=0 (the variable, for A/B runs, overrides the case). Read at each
@@ -443,70 +396,6 @@ template <int D> void CudaEngine<D>::faultResult(const Control& c, AdvanceResult
                 fmt::format(fmt::runtime("{} at particle id {} (rho = {:.6g} kg/m^3, band [{:.6g}, {:.6g}])"),
                             what, host_.id[slot], c.faultValue, v_.step.rhoMin, v_.step.rhoMax);
     }
-}
-
-template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts) {
-    const std::size_t N = std::size_t(n_);
-    SPH_CUDA(cudaMemcpyAsync(pinA_, v_.A, N * 16, cudaMemcpyDeviceToHost, stream_));
-    SPH_CUDA(cudaMemcpyAsync(pinB_, v_.B, N * 16, cudaMemcpyDeviceToHost, stream_));
-    SPH_CUDA(cudaMemcpyAsync(pinE_, v_.e, N * 4, cudaMemcpyDeviceToHost, stream_));
-    SPH_CUDA(cudaMemcpyAsync(pinSlot_, v_.slot, N * 4, cudaMemcpyDeviceToHost, stream_));
-    if (v_.xlo)
-        SPH_CUDA(cudaMemcpyAsync(pinLo_, v_.xlo, N * sizeof(PosLo<D>), cudaMemcpyDeviceToHost, stream_));
-    Control c = readControl();
-    unpackDeviceState<D>({pinA_, pinB_, pinE_, pinSlot_, N, v_.prm.eos.rho0, pinLo_}, host_);
-    ps = host_;
-    ts.time = c.t;
-    ts.step = c.step;
-    ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
-}
-
-template <int D> Diagnostics CudaEngine<D>::diagnostics() {
-    ParticleSet<D> ps;
-    TimeState ts;
-    getState(ps, ts);
-    return computeDiagnostics(ps, s_.params.g);
-}
-
-template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbourSets(double radius) {
-    // A sort outside any step: set the flag, run the sort path once, read the lists back.
-    int one = 1;
-    SPH_CUDA(cudaMemcpyAsync(&v_.ctrl->needSort, &one, sizeof(int), cudaMemcpyHostToDevice, stream_));
-    int zero = 0;
-    SPH_CUDA(cudaMemcpyAsync(&v_.ctrl->done, &zero, sizeof(int), cudaMemcpyHostToDevice, stream_));
-    enqueueSort();
-    SPH_CUDA(cudaStreamSynchronize(stream_));
-    fullRefreshDue_ = true; // -parallel: the halo's position tables are those of the sort before this one
-    const std::size_t N = std::size_t(n_);
-    auto copy = [&](void* dst, const void* src, std::size_t bytes, cudaMemcpyKind kind) {
-        SPH_CUDA(cudaMemcpyAsync(dst, src, bytes, kind, stream_));
-        SPH_CUDA(cudaStreamSynchronize(stream_));
-    };
-    std::vector<std::uint32_t> count(N), offsets(N + 1, 0);
-    std::uint32_t *dCount = nullptr, *dOff = nullptr, *dOut = nullptr;
-    SPH_CUDA(cudaMalloc(&dCount, N * 4));
-    kNeighbourCounts<D>
-        <<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), dCount, nullptr, nullptr);
-    copy(count.data(), dCount, N * 4, cudaMemcpyDeviceToHost);
-    for (std::size_t k = 0; k < N; ++k)
-        offsets[k + 1] = offsets[k] + count[k];
-    SPH_CUDA(cudaMalloc(&dOff, N * 4));
-    SPH_CUDA(cudaMalloc(&dOut, std::max<std::size_t>(offsets[N], 1) * 4));
-    copy(dOff, offsets.data(), N * 4, cudaMemcpyHostToDevice);
-    kNeighbourCounts<D><<<blocks(n_), kBlock, 0, stream_>>>(v_, float(radius * radius), nullptr, dOff, dOut);
-    std::vector<std::uint32_t> flat(offsets[N]), slots(N);
-    copy(flat.data(), dOut, flat.size() * 4, cudaMemcpyDeviceToHost);
-    copy(slots.data(), v_.slot, N * 4, cudaMemcpyDeviceToHost);
-    cudaFree(dCount);
-    cudaFree(dOff);
-    cudaFree(dOut);
-    std::vector<std::vector<std::uint32_t>> sets(N);
-    for (std::size_t k = 0; k < N; ++k) {
-        auto& s = sets[slots[k] & kSlotIndexMask];
-        s.assign(flat.begin() + offsets[k], flat.begin() + offsets[k + 1]);
-        std::sort(s.begin(), s.end());
-    }
-    return sets;
 }
 
 template class CudaEngine<2>;
