@@ -26,12 +26,6 @@ template <int D> __device__ __forceinline__ PosLo<D> packLo(const Vec<D, float>&
         return make_float2(v[0], v[1]);
 }
 
-// A step stops when the advance is done or faulted, and also when the skin is used up: the rest of the
-// graph's steps are skipped until the next graph launch, which starts with the sort.
-__device__ __forceinline__ bool halted(const Control* c) {
-    return c->done | c->fault | c->needSort;
-}
-
 // Float rounding of the cell bounds and of x +- w, ~16 ulp of the coordinates involved: taken off every gap
 // and added to every chord, so the clipping never drops a cell the exact arithmetic would keep (also with no
 // skin).

@@ -3,6 +3,7 @@
 // long pointer lists). Arrays are in cell-sorted order; `slot` maps each entry back to the particle's index
 // in the host set given to setState, with bit 31 marking boundary particles and bit 30 the halo copies of
 // another rank's particles (sphFoam -parallel), which are read as neighbours but never integrated.
+#include "engines/cuda/StepControl.hpp"
 #include "neighbours/CellGrid.hpp"
 #include "physics/SphParams.hpp"
 #include <cstdint>
@@ -14,43 +15,6 @@ namespace sph::cuda {
 constexpr std::uint32_t kBoundaryBit = 0x80000000u;
 constexpr std::uint32_t kHaloBit = 0x40000000u;
 constexpr std::uint32_t kSlotIndexMask = ~(kBoundaryBit | kHaloBit);
-
-// Scalars the step loop reads and writes on the device, so no step needs the host.
-struct Control {
-    double t;       // s, current time
-    double tTarget; // s, the advance() target
-    float dt;       // s, step being taken
-    int done;       // 1 once tTarget or maxSteps is reached: every later kernel returns at once
-    int needSort;   // 1 when some particle moved more than half the skin since the last sort
-    int ratesValid; // leapfrog: the stored rates belong to the current state
-    int fault;      // 0, or a FaultCode
-    int faultSlot;  // the offending particle's slot
-    float faultValue;
-    unsigned
-        dtMinBits; // min over particles of the stable step, as float bits (positive floats order as uints)
-    unsigned maxMoveBits; // this step's largest particle displacement, as float bits
-    float sinceSort;      // m, sum of the per-step largest displacements since the last sort
-    long long step;       // steps since the start of the run
-    int stepsThisCall;
-    int maxSteps;
-    // fused leapfrog (FusedLeapfrogKernels.cuh): predrifted = 1 while the state holds the drift of step
-    // `step`, begun by kPlanNextStep inside the step before (dtNext its dt, tPrev the time before it);
-    // correctDue = 1 when the step whose force was just evaluated is running, so the fused kernel corrects it
-    int predrifted;
-    int correctDue;
-    float dtNext; // s
-    double tPrev; // s
-};
-
-enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, kFaultDeltaT = 3 };
-
-struct StepSettings {
-    int adjustTimeStep;
-    float maxCo, fixedDt, maxDeltaT, minDeltaT;
-    float rhoMin, rhoMax; // kg/m^3, the density band
-    float skinHalf; // m, half the skin: re-sort before any particle can move farther since the last sort
-    int symplectic; // kPredictPC/kCorrectPC: 1 = symplectic updates, 0 = predictor-corrector
-};
 
 // The neighbour list of the one-thread force kernel (CudaNeighbourList.cu): built at every cell sort, it
 // holds for each particle the entries within the sort's reach plus skin, in the cell traversal's order.

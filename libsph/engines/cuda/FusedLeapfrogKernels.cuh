@@ -18,32 +18,10 @@
 
 namespace sph::cuda {
 
-// One thread, after the force evaluation of a leapfrog step, in place of kSkinCheck (see the file comment).
-// correctDue tells the fused kernel that this step is running: a halt set here (the re-sort) must not stop
-// its correction, whereas a halt from before (an earlier re-sort, the end of the advance) must.
+// One thread, after the force evaluation of a leapfrog step, in place of kSkinCheck (StepControl.hpp,
+// planNextStep).
 static __global__ void kPlanNextStep(Control* c, StepSettings s) {
-    if (halted(c)) { // predrifted stays as it is: after a fault it says which step the fault belongs to
-        c->correctDue = 0;
-        return;
-    }
-    c->correctDue = 1;
-    c->predrifted = 0;
-    // the Verlet-skin rule of kSkinCheck, on the moves of this step's drift
-    const float m = __uint_as_float(c->maxMoveBits);
-    c->maxMoveBits = 0u;
-    c->sinceSort += m;
-    if (c->sinceSort + 2.f * m > s.skinHalf) {
-        c->needSort = 1;
-        return;
-    }
-    float dt = 0.f;
-    double t = c->t;
-    if (plannedStep(c, s, &dt, &t) != 1)
-        return; // the end of the advance or the floor fault: the next kComputeDt says so
-    c->tPrev = c->t;
-    c->dtNext = dt;
-    beginStep(c, t);
-    c->predrifted = 1;
+    planNextStep(c, s);
 }
 
 // The corrector of this step (kCorrectLeapfrog), then, where kPlanNextStep began the next step, its drift

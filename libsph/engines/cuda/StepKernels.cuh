@@ -188,62 +188,9 @@ __global__ void __launch_bounds__(kForceBlock)
         atomicMin(&v.ctrl->dtMinBits, __float_as_uint(dtLocal));
 }
 
-// The step after the current one, as kComputeDt takes it: 0 when the advance is over (the target or the step
-// limit reached), -1 when the stable step is below the floor, else 1 with *dt the step to take (landed on
-// tTarget exactly when it would overshoot it or leave a sliver) and *t the time it ends at.
-__device__ __forceinline__ int plannedStep(const Control* c, const StepSettings& s, float* dt, double* t) {
-    const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
-    if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps)
-        return 0;
-    const float dtMin = __uint_as_float(c->dtMinBits);
-    float d = s.adjustTimeStep ? fminf(s.maxCo * dtMin, s.maxDeltaT) : s.fixedDt;
-    *dt = d;
-    if (!(d >= s.minDeltaT))
-        return -1;
-    const double remaining = c->tTarget - c->t;
-    if (double(d) > remaining || remaining - double(d) < 0.01 * double(d)) {
-        *dt = float(remaining);
-        *t = c->tTarget;
-    } else {
-        *t = c->t + double(d);
-    }
-    return 1;
-}
-
-// Takes the planned step: the stability minimum is consumed and the counters advance.
-__device__ __forceinline__ void beginStep(Control* c, double t) {
-    c->dtMinBits = __float_as_uint(FLT_MAX);
-    c->t = t;
-    c->step += 1;
-    c->stepsThisCall += 1;
-    c->ratesValid = 1;
-}
-
-// One thread: picks this step's dt from the reduced stability limit, lands the last step on tTarget exactly,
-// and stops the advance when the target or the step limit is reached. A step that the fused leapfrog kernel
-// has begun already (kPlanNextStep, FusedLeapfrogKernels.cuh) only takes its dt.
+// One thread: the step's dt, or the end of the advance (StepControl.hpp, computeDtStep).
 static __global__ void kComputeDt(Control* c, StepSettings s) {
-    if (halted(c))
-        return;
-    if (c->predrifted) {
-        c->dt = c->dtNext;
-        return;
-    }
-    float dt = 0.f;
-    double t = c->t;
-    const int plan = plannedStep(c, s, &dt, &t);
-    if (plan == 0) {
-        c->done = 1;
-        return;
-    }
-    if (plan < 0) {
-        c->dtMinBits = __float_as_uint(FLT_MAX);
-        c->fault = kFaultDeltaT;
-        c->faultValue = dt;
-        return;
-    }
-    c->dt = dt;
-    beginStep(c, t);
+    computeDtStep(c, s);
 }
 
 template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const DeviceView<D>& v, int i) {
@@ -286,18 +233,9 @@ __device__ __forceinline__ void reportMove(Control* c, float distance) {
         atomicMax(&c->maxMoveBits, m);
 }
 
-// One thread, at the end of every step. Verlet-skin rule: the cell list of the last sort finds every pair
-// within the reach as long as no particle is farther than half the skin from where it was sorted. The sum of
-// the per-step maximum displacements bounds that distance; since the next force is evaluated after the next
-// step's motion, a re-sort is asked for once the sum plus two steps of the current maximum would exceed it.
+// One thread, at the end of every step: the Verlet-skin rule (StepControl.hpp, skinCheckStep).
 static __global__ void kSkinCheck(Control* c, float skinHalf) {
-    if (c->done | c->fault | c->needSort)
-        return;
-    const float m = __uint_as_float(c->maxMoveBits);
-    c->maxMoveBits = 0u;
-    c->sinceSort += m;
-    if (c->sinceSort + 2.f * m > skinHalf)
-        c->needSort = 1;
+    skinCheckStep(c, skinHalf);
 }
 
 // Fluid particles, and DBC boundary particles (`boundary`): those go through the same update (their rates
