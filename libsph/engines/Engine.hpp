@@ -163,6 +163,10 @@ template <int D> class Engine {
     virtual std::size_t fluidOutsideDomain() = 0;
     // Approximate device/host bytes held per particle, for the benchmark report.
     virtual double bytesPerParticle() const = 0;
+    // The kernel variants chosen at run time for the state given to setState (the CUDA engine: lanes per
+    // particle, neighbour list, position update, integrator step layout), for the log and the tests; empty
+    // where an engine has none.
+    virtual std::string kernelChoices() const { return {}; }
     // Runs this engine as one rank of a decomposition (null: serial). Engines without support throw.
     virtual void setHaloExchange(HaloExchange<D>* h) {
         if (h)

@@ -57,6 +57,8 @@ template <int D> class TimeLoop {
         auto engine = makeEngine<D>(choice, settings_, note);
         banner(ps, ts, engine->name(), choice, note);
         engine->setState(ps, ts);
+        if (const std::string k = engine->kernelChoices(); !k.empty())
+            fmt::print(log_, "Kernels    : {}\n", k);
         engine->importCarried(carried);
         warnIfNotCarried(*engine, carried, ts);
         double setupSeconds = seconds(t0_);

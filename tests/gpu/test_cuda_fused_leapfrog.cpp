@@ -16,6 +16,8 @@ template <int D> struct FusedRun {
     TimeState ts;
     CarriedState<D> carried;
     std::vector<AdvanceResult> results;
+    std::vector<TimeState> times; // after each advance
+    std::string kernels;          // the engine's kernelChoices() after setState
 };
 
 // The case advanced to each target time in turn (steps at most maxSteps per advance), with the fused kernel
@@ -31,8 +33,15 @@ FusedRun<D> runLeapfrog(const test::LoadedCase<D>& c, bool fused, const std::vec
     engine->setState(c.particles, ts0);
     unsetenv("SPHFOAM_FUSED_LEAPFROG");
     FusedRun<D> out;
+    out.kernels = engine->kernelChoices();
+    // the layout asked for is the one that runs: else both runs take the separate kernels and agree trivially
+    EXPECT_EQ(out.kernels.find("corrector fused") != std::string::npos, fused) << out.kernels;
     for (double t : targets) {
         out.results.push_back(engine->advance(t, maxSteps));
+        ParticleSet<D> ps;
+        TimeState ts;
+        engine->getState(ps, ts);
+        out.times.push_back(ts);
         if (out.results.back().fault)
             break;
     }
@@ -57,6 +66,10 @@ void expectIdentical(const FusedRun<D>& fused, const FusedRun<D>& separate, cons
         EXPECT_EQ(fused.results[k].fault, separate.results[k].fault) << what << ", advance " << k;
         EXPECT_EQ(fused.results[k].faultMessage, separate.results[k].faultMessage)
             << what << ", advance " << k;
+    }
+    for (std::size_t k = 0; k < fused.times.size() && k < separate.times.size(); ++k) {
+        EXPECT_EQ(fused.times[k].time, separate.times[k].time) << what << ", advance " << k;
+        EXPECT_EQ(fused.times[k].step, separate.times[k].step) << what << ", advance " << k;
     }
     EXPECT_EQ(fused.ts.step, separate.ts.step) << what;
     EXPECT_EQ(fused.ts.time, separate.ts.time) << what;
@@ -91,6 +104,9 @@ template <int D> void expectFusedEqualsSeparate(const std::filesystem::path& dir
     const FusedRun<D> fused = runLeapfrog(c, true, targets, 400),
                       separate = runLeapfrog(c, false, targets, 400);
     ASSERT_FALSE(separate.results.back().fault) << separate.results.back().faultMessage;
+    ASSERT_EQ(separate.times.size(), 3u);
+    EXPECT_EQ(separate.times[0].time, t1) << "the first advance lands on its target";
+    EXPECT_EQ(separate.times[1].time, t2) << "the second advance lands on its target";
     EXPECT_EQ(separate.results.back().steps, 400);
     expectIdentical(fused, separate, compensated ? "compensated positions" : "float positions");
 }
@@ -113,13 +129,22 @@ TEST(CudaFusedLeapfrog, EqualsTheSeparateKernels2D) {
 TEST(CudaFusedLeapfrog, EqualsTheSeparateKernelsWithCompensatedPositions2D) {
     expectFusedEqualsSeparate<2>(test::sourceDir() / "cases/damBreakObstacle", true);
 }
+TEST(CudaFusedLeapfrog, EqualsTheSeparateKernelsWithDynamicBoundaries2D) {
+    expectFusedEqualsSeparate<2>(test::sourceDir() / "cases/damBreak2D", false);
+}
 TEST(CudaFusedLeapfrog, EqualsTheSeparateKernels3D) {
     expectFusedEqualsSeparate<3>(test::sourceDir() / "tests/data/damBreak3DSmall", false);
+}
+TEST(CudaFusedLeapfrog, EqualsTheSeparateKernelsWithMdbc3D) {
+    expectFusedEqualsSeparate<3>(test::sourceDir() / "tests/data/damBreak3DMdbc", false);
 }
 
 // A density band so narrow that the collapse leaves it within a few hundred steps: the fault comes from the
 // corrector, which the fused kernel runs after it has begun the next step, so the step and time it reports
-// must be taken back to the step of the fault.
+// must be taken back to the step of the fault, and the carried stability limit to that step's. (The other
+// particles' states are not compared: after a fault, blocks that start later skip their update in either
+// layout, and in the fused one the blocks before have drifted on; the faulty particle keeps its corrected
+// state in both.)
 TEST(CudaFusedLeapfrog, AFaultIsReportedAtTheStepOfTheSeparateKernels) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
@@ -135,6 +160,8 @@ TEST(CudaFusedLeapfrog, AFaultIsReportedAtTheStepOfTheSeparateKernels) {
     EXPECT_EQ(fused.results.back().faultMessage.rfind("density out of band", 0), 0u);
     EXPECT_EQ(fused.ts.step, separate.ts.step);
     EXPECT_EQ(fused.ts.time, separate.ts.time);
+    EXPECT_EQ(fused.ts.deltaT, separate.ts.deltaT);
+    EXPECT_EQ(fused.carried.stableDeltaT, separate.carried.stableDeltaT);
     std::printf("[fused leapfrog] fault at step %lld (t = %.9g s) both ways: %s\n",
                 (long long)separate.ts.step, separate.ts.time, separate.results.back().faultMessage.c_str());
 }

@@ -54,12 +54,14 @@ struct StepModel {
         ++drifts;
         c.maxMoveBits = std::max(c.maxMoveBits, bitsOfFloat(move));
     }
-    void correct(float dt) {
+    bool correct(float dt) { // returns whether this correction found the fault (checkFinalState)
         events.push_back({'C', dt, 0.0});
         if (corrections++ == faultAtCorrection && c.fault == 0) {
             c.fault = kFaultDensity;
             c.faultSlot = 7;
+            return true;
         }
+        return false;
     }
     void sort() { // enqueueSort: every kernel is skipped unless a sort is due; kSortDone
         if (!c.needSort || c.done || c.fault)
@@ -84,9 +86,8 @@ struct StepModel {
         }
         planNextStep(&c, s);
         if (c.correctDue && !c.fault) {
-            correct(c.dt);
-            if (c.predrifted)
-                drift(c.dtNext); // the same thread drifts after a fault it found, as the fused kernel does
+            if (!correct(c.dt) && c.predrifted) // a thread that finds a fault stores its corrected state
+                drift(c.dtNext);
         }
     }
     // CudaEngine::advance: kBeginAdvance, then graphs (a sort and 25 steps) until done or faulted; returns
@@ -102,10 +103,11 @@ struct StepModel {
                 step();
         }
         Control h = c;
-        if (h.fault && h.predrifted) {
+        if (h.fault && h.predrifted) { // CudaEngine::readControl
             h.step -= 1;
             h.stepsThisCall -= 1;
             h.t = h.tPrev;
+            h.dtMinBits = h.dtMinBitsPrev;
         }
         return h;
     }
@@ -200,7 +202,9 @@ TEST(StepControl, AFaultInTheFusedCorrectorIsReportedAtItsStep) {
     EXPECT_EQ(f.predrifted, 1) << "the fused step no longer runs ahead here: the test lost power";
     expectSameControl(f, s, true);
     EXPECT_EQ(f.faultSlot, s.faultSlot);
-    expectSameEvents(fused, separate, separate.events.size()); // the fused kernel drifts once more after it
+    EXPECT_EQ(f.dtMinBits, s.dtMinBits) << "the carried stability limit is the faulty step's";
+    ASSERT_EQ(fused.events.size(), separate.events.size());
+    expectSameEvents(fused, separate, separate.events.size()); // and the faulty state is not drifted
 }
 
 // A stable step below the floor from evaluation 40 on: the fault comes from computeDtStep at the start of the

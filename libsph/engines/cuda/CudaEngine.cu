@@ -351,6 +351,7 @@ template <int D> Control CudaEngine<D>::readControl() {
         c.step -= 1;
         c.stepsThisCall -= 1;
         c.t = c.tPrev;
+        c.dtMinBits = c.dtMinBitsPrev;
     }
     return c;
 }

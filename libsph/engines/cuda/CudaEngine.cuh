@@ -33,6 +33,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     explicit CudaEngine(const EngineSettings<D>& s);
     ~CudaEngine() override;
     std::string name() const override { return "cuda"; }
+    std::string kernelChoices() const override;
     void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
     void getState(ParticleSet<D>& ps, TimeState& ts) override;
     // A device-side copy of the state, then its copy to pinned memory on a second stream

@@ -6,6 +6,7 @@
 #include "engines/cuda/CudaEngine.cuh"
 #include "engines/cuda/StateUnpack.cuh"
 #include <algorithm>
+#include <fmt/format.h>
 
 namespace sph::cuda {
 
@@ -74,11 +75,23 @@ template <int D> std::vector<std::vector<std::uint32_t>> CudaEngine<D>::neighbou
     return sets;
 }
 
+template <int D> std::string CudaEngine<D>::kernelChoices() const {
+    const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
+    return fmt::format(fmt::runtime("force kernel {} lane{} per particle{}; positions {}; {}"),
+                       threadsPerParticle_, threadsPerParticle_ == 1 ? "" : "s",
+                       v_.list.entries ? " with a neighbour list" : "", v_.xlo ? "compensated" : "float",
+                       !leapfrog        ? "integrator kernels predictor and corrector"
+                       : fusedLeapfrog_ ? "leapfrog corrector fused with the next drift"
+                                        : "leapfrog drift and corrector apart");
+}
+
 template void CudaEngine<2>::getState(ParticleSet<2>&, TimeState&);
 template Diagnostics CudaEngine<2>::diagnostics();
 template std::vector<std::vector<std::uint32_t>> CudaEngine<2>::neighbourSets(double);
 template void CudaEngine<3>::getState(ParticleSet<3>&, TimeState&);
 template Diagnostics CudaEngine<3>::diagnostics();
 template std::vector<std::vector<std::uint32_t>> CudaEngine<3>::neighbourSets(double);
+template std::string CudaEngine<2>::kernelChoices() const;
+template std::string CudaEngine<3>::kernelChoices() const;
 
 } // namespace sph::cuda

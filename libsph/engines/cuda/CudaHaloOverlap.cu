@@ -84,8 +84,8 @@ template <int D> void CudaEngine<D>::enqueueEdgeMarks(const ParticleSet<D>& halo
     const double reach = std::max(s_.params.kernel.radius, s_.params.lj.r0);
     // reach (with the bands' float-rounding margin) plus two skins: 4 skinHalf
     const double width = reach * (1 + 1e-5) + 4.0 * double(v_.step.skinHalf);
-    kMarkEdge<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.A, v_.slot, axis, hs_.haloAxis, int(H), width,
-                                                    hs_.edge);
+    kMarkEdge<<<rankBlocks(n_), kRankBlock, 0, stream_>>>(n_, v_.A, v_.slot, axis, hs_.haloAxis, int(H),
+                                                          width, hs_.edge);
     SPH_CUDA_LAUNCH("halo overlap: edge marks");
 }
 

@@ -19,7 +19,8 @@
 //
 // Cost: 4 B per entry per particle (~1 KB per particle in 3D), allocated only where the card has room for it
 // beside the rest; otherwise every particle walks its cells, as without the list.
-// SPHFOAM_NEIGHBOUR_LIST=1 turns it on, 0 off (unset: on in 3D only); SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes the capacity (for the tests).
+// SPHFOAM_NEIGHBOUR_LIST=1 turns it on, 0 off (unset: on in 3D only); SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes
+// the capacity (for the tests).
 #include "engines/cuda/CellSortKernels.cuh"
 #include "engines/cuda/CellTraversal.cuh"
 #include "engines/cuda/CudaCheck.hpp"

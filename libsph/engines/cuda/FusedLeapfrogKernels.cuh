@@ -50,8 +50,10 @@ template <int D> __global__ void kCorrectDriftLeapfrog(DeviceView<D> v) {
         storeState(v, i, s, !boundary);
         return;
     }
-    if (!boundary)
-        checkFinalState(v, i, s);
+    if (!boundary && checkFinalState(v, i, s)) { // a faulty particle is left at its corrected state, as the
+        storeState(v, i, s, false);              // separate kernels leave it, for the fault report
+        return;
+    }
     Kinematics<D, float> sNext = leapfrogDriftPredict(positionedAt(s, driftOrigin(v, s.x)), rNew, c->dtNext);
     if (boundary) {
         storeState(v, i, boundaryDensityOnly(s, sNext), false);

@@ -35,8 +35,9 @@ struct Control {
     // correctDue = 1 when the step whose force was just evaluated is running, so the fused kernel corrects it
     int predrifted;
     int correctDue;
-    float dtNext; // s
-    double tPrev; // s
+    float dtNext;           // s
+    double tPrev;           // s
+    unsigned dtMinBitsPrev; // the stability minimum that the early start consumed
 };
 
 enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, kFaultDeltaT = 3 };
@@ -176,6 +177,7 @@ SPH_HD void planNextStep(Control* c, const StepSettings& s) {
     if (plannedStep(c, s, &dt, &t) != 1)
         return; // the end of the advance or the floor fault: the next computeDtStep says so
     c->tPrev = c->t;
+    c->dtMinBitsPrev = c->dtMinBits;
     c->dtNext = dt;
     beginStep(c, t);
     c->predrifted = 1;

@@ -198,9 +198,10 @@ template <int D> __device__ __forceinline__ Kinematics<D, float> loadState(const
     return {xyz<D>(a), xyz<D>(b), a.w, v.e[i]};
 }
 
-// Flags a fault for a state at the end of a step: a non-finite value or a density outside the band.
+// Flags a fault for a state at the end of a step: a non-finite value or a density outside the band. Returns
+// whether this state is faulty.
 template <int D>
-__device__ __forceinline__ void checkFinalState(const DeviceView<D>& v, int i,
+__device__ __forceinline__ bool checkFinalState(const DeviceView<D>& v, int i,
                                                 const Kinematics<D, float>& s) {
     const float rho = v.prm.eos.rho0 + s.drho;
     bool finite = isfinite(s.drho) && isfinite(s.e);
@@ -211,6 +212,7 @@ __device__ __forceinline__ void checkFinalState(const DeviceView<D>& v, int i,
         v.ctrl->faultSlot = int(v.slot[i] & kSlotIndexMask);
         v.ctrl->faultValue = rho;
     }
+    return code != 0;
 }
 
 // Stores the state, the pressure that goes with it, and flags a fault or a needed re-sort.
