@@ -14,6 +14,11 @@
 // aside. Otherwise the next step starts as without fusion: a sort, the end of the advance or the floor fault
 // all come from its kComputeDt after this step's correction. So an advance still ends on a corrected state,
 // and no sort ever sees a drifted one.
+//
+// After a fault found by the corrector, the host reads the counters, the time and the stability limit of the
+// faulty step (CudaEngine::readControl), and the faulty particle keeps its corrected state. The blocks that
+// ran before it have drifted on. (In either layout the blocks that start after a fault skip their update, so
+// the state of a faulted step is a diagnostic, not one time level.)
 #include "engines/cuda/StepKernels.cuh"
 
 namespace sph::cuda {
