@@ -107,17 +107,23 @@ __global__ void kEntryPositions(int n, int nOwned, const std::uint32_t* slot, st
         ownedPos[i] = std::uint32_t(k);
 }
 
+// The state rows of a set of entries: the engine's (cell order) or a gathered copy.
+struct StateRows {
+    float4* A;
+    float4* B;
+    float* e;
+};
+
 // The current state of the halo candidates (setState indices `sent`), in their order.
-__global__ void kGatherSent(int count, const std::uint32_t* sent, const std::uint32_t* ownedPos,
-                            const float4* A, const float4* B, const float* e, float4* outA, float4* outB,
-                            float* outE) {
+__global__ void kGatherSent(int count, const std::uint32_t* sent, const std::uint32_t* ownedPos, StateRows in,
+                            StateRows out) {
     const int j = blockIdx.x * blockDim.x + threadIdx.x;
     if (j >= count)
         return;
     const std::uint32_t k = ownedPos[sent[j]];
-    outA[j] = A[k];
-    outB[j] = B[k];
-    outE[j] = e[k];
+    out.A[j] = in.A[k];
+    out.B[j] = in.B[k];
+    out.e[j] = in.e[k];
 }
 
 // The halo particles' new values to their sorted entries, with P/rho^2 as their owners compute it.
@@ -312,7 +318,7 @@ template <int D> void CudaEngine<D>::enqueueHaloCandidatesDown() {
     if (!count)
         return;
     kGatherSent<<<rankBlocks((long long)count), kRankBlock, 0, stream_>>>(
-        int(count), hs_.selected, hs_.ownedPos, v_.A, v_.B, v_.e, hs_.A, hs_.B, hs_.e);
+        int(count), hs_.selected, hs_.ownedPos, StateRows{v_.A, v_.B, v_.e}, StateRows{hs_.A, hs_.B, hs_.e});
     SPH_CUDA_LAUNCH("halo values: gather");
     SPH_CUDA(cudaMemcpyAsync(pinA_, hs_.A, count * 16, cudaMemcpyDeviceToHost, stream_));
     SPH_CUDA(cudaMemcpyAsync(pinB_, hs_.B, count * 16, cudaMemcpyDeviceToHost, stream_));
