@@ -59,14 +59,8 @@ template <int D> __global__ void kCorrectDriftLeapfrog(DeviceView<D> v) {
         storeState(v, i, s, false);              // separate kernels leave it, for the fault report
         return;
     }
-    Kinematics<D, float> sNext = leapfrogDriftPredict(positionedAt(s, driftOrigin(v, s.x)), rNew, c->dtNext);
-    if (boundary) {
-        storeState(v, i, boundaryDensityOnly(s, sNext), false);
-        return;
-    }
-    const float moved = advancePosition(v, i, s.x, sNext.x);
-    storeState(v, i, sNext, false);
-    reportMove(v.ctrl, moved);
+    storeDrift(v, i, s, leapfrogDriftPredict(positionedAt(s, driftOrigin(v, s.x)), rNew, c->dtNext),
+               boundary);
 }
 
 } // namespace sph::cuda

@@ -316,20 +316,30 @@ template <int D> __global__ void kCorrectPC(DeviceView<D> v) {
     reportMove(v.ctrl, moved);
 }
 
+// Stores the result s of a drift from the state `from` (s relative to driftOrigin): a DBC boundary particle
+// keeps all but its density (boundaryDensityOnly), a fluid particle takes the move and reports it for the
+// Verlet-skin rule. Shared by kDriftLeapfrog and the fused kernel (FusedLeapfrogKernels.cuh).
+template <int D>
+__device__ __forceinline__ void storeDrift(const DeviceView<D>& v, int i, const Kinematics<D, float>& from,
+                                           Kinematics<D, float> s, bool boundary) {
+    if (boundary) {
+        storeState(v, i, boundaryDensityOnly(from, s), false);
+        return;
+    }
+    const float moved = advancePosition(v, i, from.x, s.x);
+    storeState(v, i, s, false);
+    reportMove(v.ctrl, moved);
+}
+
 template <int D> __global__ void kDriftLeapfrog(DeviceView<D> v) {
     SPH_FLUID_THREAD
     if (v.ctrl->predrifted) // the fused kernel of the last step drifted already (FusedLeapfrogKernels.cuh)
         return;
     const Kinematics<D, float> s0 = loadState(v, i);
-    Kinematics<D, float> s = leapfrogDriftPredict(positionedAt(s0, driftOrigin(v, s0.x)),
-                                                  loadRates<D>(v.RaOld[i], v.RbOld[i]), dt);
-    if (boundary) {
-        storeState(v, i, boundaryDensityOnly(s0, s), false);
-        return;
-    }
-    const float moved = advancePosition(v, i, s0.x, s.x);
-    storeState(v, i, s, false);
-    reportMove(v.ctrl, moved);
+    storeDrift(v, i, s0,
+               leapfrogDriftPredict(positionedAt(s0, driftOrigin(v, s0.x)),
+                                    loadRates<D>(v.RaOld[i], v.RbOld[i]), dt),
+               boundary);
 }
 
 template <int D> __global__ void kCorrectLeapfrog(DeviceView<D> v) {
