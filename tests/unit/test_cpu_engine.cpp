@@ -2,6 +2,7 @@
 // determinism (run to run, across OpenMP thread counts, cell list against all pairs), landing on the target
 // time, the state capture of the write path, the float-state diagnostic.
 #include "../common/CaseFixture.hpp"
+#include "../common/ThreadCount.hpp"
 #include "engines/cpu/CpuEngine.hpp"
 #include "test_blob_support.hpp"
 
@@ -17,18 +18,10 @@
 #include <string>
 
 using namespace sph;
+using sph::test::ThreadCount;
 using namespace sph::blob_test;
 
 namespace {
-
-// Sets the OpenMP thread count for a scope. The blob tests hold a few hundred particles, where threads only
-// add barrier cost (and on a shared, oversubscribed machine a lot of it); thread-count independence is
-// tested separately (DeterministicAcrossRunsAndThreadCounts).
-struct ThreadCount {
-    int saved;
-    explicit ThreadCount(int n) : saved(omp_get_max_threads()) { omp_set_num_threads(n); }
-    ~ThreadCount() { omp_set_num_threads(saved); }
-};
 
 std::string sci(double v) {
     char b[32];
