@@ -43,7 +43,7 @@ template <int D> class ParallelTimeLoop {
         CarriedState<D> carried;
         TimeState ts;
         std::string note;
-        collectively(comm_, [&] { setup(ps, carried, ts, note); });
+        collectively(comm_, [&] { setup(ps, carried, ts); });
         const double ghostReach = shareBoundaryGhosts(comm_, settings_, opt_.caseDir, ps);
         makeRankEngine(note);
         // mDBC: a boundary particle's density comes from the fluid in reach of its ghost node, up to
@@ -143,7 +143,7 @@ template <int D> class ParallelTimeLoop {
 
   private:
     // Every rank reads the dictionaries and the state's header; rank 0 alone reads the particles.
-    void setup(ParticleSet<D>& ps, CarriedState<D>& carried, TimeState& ts, std::string& note) {
+    void setup(ParticleSet<D>& ps, CarriedState<D>& carried, TimeState& ts) {
         dicts_ = readCaseDictionaries(opt_.caseDir);
         decomp_ = readDecomposeParDict(opt_.caseDir, D, comm_.size());
         const StateHeader h = readStateHeader(start_.stateFile);

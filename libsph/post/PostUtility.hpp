@@ -6,7 +6,9 @@
 #include "io/StateFile.hpp"
 #include "io/TimeDirectories.hpp"
 
+#include <exception>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -66,5 +68,23 @@ std::string probesTable(const std::vector<Point3>& positions, const std::vector<
 
 // Prints "--> sphFoam FATAL ERROR: <message>" to stderr (the one place errors reach the user).
 void printFatalError(const std::string& message);
+
+// The main of a post-processing utility: parse(argc, argv) gives arguments with a `help` flag; -help prints
+// `usage` and exits 0, otherwise run(args) gives the exit code. Every error thrown reaches the user as one
+// FATAL ERROR line and exit code 1 (only main exits: the library throws).
+template <class Parse, class Run>
+int utilityMain(int argc, char** argv, const char* usage, Parse&& parse, Run&& run) {
+    try {
+        const auto args = parse(argc, argv);
+        if (args.help) {
+            std::cout << usage;
+            return 0;
+        }
+        return run(args);
+    } catch (const std::exception& e) {
+        printFatalError(e.what());
+        return 1;
+    }
+}
 
 } // namespace sph

@@ -13,15 +13,10 @@ src=$(cd "$src" && pwd)
 build=$(cd "$build" && pwd)
 sphSeed=$build/applications/sphSeed
 sphFoam=$build/applications/sphFoam
-for app in "$sphSeed" "$sphFoam"; do
-    if [[ ! -x "$app" ]]; then
-        echo "FAIL: $app not found; build the project first (cmake --build $build)" >&2
-        exit 1
-    fi
-done
+. "$src/tests/e2e/lib/e2eCommon.sh" # require_apps; after $work: failures, pass, fail, clean-up
+require_apps "$sphSeed" "$sphFoam"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_bad_input.XXXXXX")
-. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 
 # Every file and directory of a case with its checksum: equal before and after means untouched.
 snapshot() { (cd "$1" && find . -printf '%y %p %s %T@\n' | sort && find . -type f -print0 | sort -z | xargs -0 md5sum); }

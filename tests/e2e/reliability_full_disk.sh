@@ -12,12 +12,8 @@ build=$(cd "$build" && pwd)
 sphSeed=$build/applications/sphSeed
 sphFoam=$build/applications/sphFoam
 probes=$build/utilities/probes
-for app in "$sphSeed" "$sphFoam" "$probes"; do
-    if [[ ! -x "$app" ]]; then
-        echo "FAIL: $app not found; build the project first (cmake --build $build)" >&2
-        exit 1
-    fi
-done
+. "$src/tests/e2e/lib/e2eCommon.sh" # require_apps; after $work: failures, pass, fail, clean-up
+require_apps "$sphSeed" "$sphFoam" "$probes"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_full_disk.XXXXXX")
 disk="$work/disk"
@@ -25,20 +21,10 @@ mkdir -p "$disk"
 if [[ $(id -u) -ne 0 ]] || ! mount -t tmpfs -o size=2600k tmpfs "$disk" 2> /dev/null; then
     echo "SKIP: mounting a tmpfs needs root and mount permission"
     rm -rf "$work"
+    work=
     exit 77
 fi
-failures=0
-cleanup() {
-    umount "$disk" 2> /dev/null
-    if [[ "${SPHFOAM_KEEP_E2E:-0}" == 1 || $failures -ne 0 ]]; then
-        echo "work directory kept: $work"
-    else
-        rm -rf "$work"
-    fi
-}
-trap cleanup EXIT
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+e2e_before_cleanup() { umount "$disk" 2> /dev/null; }
 
 c="$disk/case"
 cp -a "$src/cases/damBreakObstacle" "$c"

@@ -14,15 +14,10 @@ build=$(cd "$build" && pwd)
 sphSeed=$build/applications/sphSeed
 sphFoam=$build/applications/sphFoam
 probes=$build/utilities/probes
-for app in "$sphSeed" "$sphFoam" "$probes"; do
-    if [[ ! -x "$app" ]]; then
-        echo "FAIL: $app not found; build the project first (cmake --build $build)" >&2
-        exit 1
-    fi
-done
+. "$src/tests/e2e/lib/e2eCommon.sh" # require_apps; after $work: failures, pass, fail, clean-up
+require_apps "$sphSeed" "$sphFoam" "$probes"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_kill9.XXXXXX")
-. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 
 latest_time() {
     (cd "$1" && for d in *; do [[ -f "$d/particles" && "$d" =~ ^[0-9.e+-]+$ ]] && echo "$d"; done) | sort -g | tail -1

@@ -14,15 +14,10 @@ sphSeed=$build/applications/sphSeed
 sphFoam=$build/applications/sphFoam
 probes=$build/utilities/probes
 [[ -x "$probes" ]] || probes=$build/applications/probes
-for app in "$sphSeed" "$sphFoam" "$probes"; do
-    if [[ ! -x "$app" ]]; then
-        echo "FAIL: $app not found; build the project first (cmake --build $build)" >&2
-        exit 1
-    fi
-done
+. "$src/tests/e2e/lib/e2eCommon.sh" # require_apps; after $work: failures, pass, fail, clean-up
+require_apps "$sphSeed" "$sphFoam" "$probes"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_signals.XXXXXX")
-. "$src/tests/e2e/lib/e2eCommon.sh" # failures, pass, fail, clean-up of $work
 
 # The latest time directory holding a state file (numeric sort of the names).
 latest_time() {

@@ -287,16 +287,4 @@ int run(const sph::UtilityArgs& args) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        const auto args = sph::parseUtilityArgs(argc, argv);
-        if (args.help) {
-            std::cout << kUsage;
-            return 0;
-        }
-        return run(args);
-    } catch (const std::exception& e) {
-        sph::printFatalError(e.what());
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return sph::utilityMain(argc, argv, kUsage, sph::parseUtilityArgs, run); }

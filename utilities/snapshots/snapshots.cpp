@@ -279,16 +279,4 @@ int run(const Args& args) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    try {
-        const auto args = parseArgs(argc, argv);
-        if (args.help) {
-            std::cout << kUsage;
-            return 0;
-        }
-        return run(args);
-    } catch (const std::exception& e) {
-        sph::printFatalError(e.what());
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return sph::utilityMain(argc, argv, kUsage, parseArgs, run); }
