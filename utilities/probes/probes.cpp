@@ -287,4 +287,6 @@ int run(const sph::UtilityArgs& args) {
 
 } // namespace
 
-int main(int argc, char** argv) { return sph::utilityMain(argc, argv, kUsage, sph::parseUtilityArgs, run); }
+int main(int argc, char** argv) {
+    return sph::utilityMain(argc, argv, kUsage, sph::parseUtilityArgs, run);
+}

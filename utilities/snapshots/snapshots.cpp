@@ -279,4 +279,6 @@ int run(const Args& args) {
 
 } // namespace
 
-int main(int argc, char** argv) { return sph::utilityMain(argc, argv, kUsage, parseArgs, run); }
+int main(int argc, char** argv) {
+    return sph::utilityMain(argc, argv, kUsage, parseArgs, run);
+}
