@@ -21,15 +21,7 @@ TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalPredictorCorrector) 
     ASSERT_EQ(straight.ts.step, n);
     ASSERT_GT(listTimeDirectories(dir_).size(), 3u) << "the run should cross several write times";
     for (long first : {5L, 13L}) {
-        for (const auto& t : listTimeDirectories(dir_))
-            if (t.time > 0)
-                fs::remove_all(t.path);
-        control({{"maxSteps", std::to_string(first)}});
-        run(1);
-        ASSERT_EQ(latest().ts.step, first);
-        control({{"maxSteps", std::to_string(n - first)}, {"startFrom", "latestTime"}});
-        run(7);
-        State restarted = latest();
+        State restarted = restartAfter(first, n);
         SCOPED_TRACE("restart after step " + std::to_string(first));
         expectIdentical(straight.ts, restarted.ts);
         expectIdentical(straight.ps, restarted.ps);
@@ -57,15 +49,7 @@ TEST_F(ReliabilityCase, RestartAtSeveralPointsIsBitIdenticalLeapfrogAndSymplecti
         const std::string straightFile = readText(listTimeDirectories(dir_).back().path / kStateFileName);
         ASSERT_EQ(straight.ts.step, n);
         for (long first : {5L, 13L}) {
-            for (const auto& t : listTimeDirectories(dir_))
-                if (t.time > 0)
-                    fs::remove_all(t.path);
-            control({{"maxSteps", std::to_string(first)}});
-            run(1);
-            ASSERT_EQ(latest().ts.step, first);
-            control({{"maxSteps", std::to_string(n - first)}, {"startFrom", "latestTime"}});
-            run(7);
-            State restarted = latest();
+            State restarted = restartAfter(first, n);
             SCOPED_TRACE("restart after step " + std::to_string(first));
             expectIdentical(straight.ts, restarted.ts);
             expectIdentical(straight.ps, restarted.ps);

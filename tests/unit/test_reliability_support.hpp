@@ -105,6 +105,21 @@ class ReliabilityCase : public ::testing::Test {
         EXPECT_FALSE(times.empty());
         return read(times.back().path / kStateFileName);
     }
+
+    // The interrupted run: every time written after 0 removed, `first` steps from 0 (one step a chunk), then
+    // the remaining n - first from latestTime in chunks of 7 (so the chunking differs from the straight run's).
+    // Returns the last state written.
+    State restartAfter(long first, long n) {
+        for (const auto& t : listTimeDirectories(dir_))
+            if (t.time > 0)
+                fs::remove_all(t.path);
+        control({{"maxSteps", std::to_string(first)}});
+        run(1);
+        EXPECT_EQ(latest().ts.step, first);
+        control({{"maxSteps", std::to_string(n - first)}, {"startFrom", "latestTime"}});
+        run(7);
+        return latest();
+    }
     static State read(const fs::path& f) {
         State s;
         readState<2>(f, s.ps, s.ts, s.meta);
