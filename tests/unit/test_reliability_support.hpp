@@ -107,8 +107,8 @@ class ReliabilityCase : public ::testing::Test {
     }
 
     // The interrupted run: every time written after 0 removed, `first` steps from 0 (one step a chunk), then
-    // the remaining n - first from latestTime in chunks of 7 (so the chunking differs from the straight run's).
-    // Returns the last state written.
+    // the remaining n - first from latestTime in chunks of 7 (so the chunking differs from the straight
+    // run's). Returns the last state written.
     State restartAfter(long first, long n) {
         for (const auto& t : listTimeDirectories(dir_))
             if (t.time > 0)
