@@ -29,6 +29,7 @@ struct Agreement {
     double rmsOverDx = 0, maxOverDx = 0;
     double maxRhoRelative = 0; // max |rho_a - rho_b| / rho_b
     bool sameIds = true;
+    std::size_t worst = 0; // the index of the particle furthest apart
 };
 
 template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>& b, double dx) {
@@ -40,6 +41,8 @@ template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>
         for (int k = 0; k < D; ++k)
             d2 += (a.x[k][i] - b.x[k][i]) * (a.x[k][i] - b.x[k][i]);
         sum2 += d2;
+        if (std::sqrt(d2) / dx > g.maxOverDx)
+            g.worst = i;
         g.maxOverDx = std::max(g.maxOverDx, std::sqrt(d2) / dx);
         g.maxRhoRelative = std::max(g.maxRhoRelative, std::abs(a.rho[i] - b.rho[i]) / b.rho[i]);
     }
@@ -69,6 +72,15 @@ void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir,
               << serial.size() << " particles: RMS |dx| / dx = " << g.rmsOverDx
               << ", max |dx| / dx = " << g.maxOverDx << ", max |drho| / rho = " << g.maxRhoRelative << ", "
               << run.migrated << " migrated (the initial distribution included)\n";
+    // Where the worst particle is says which cause to look at: next to a cut (the halo) or to a wall (mDBC).
+    std::cout << "[ " << name << " ] furthest apart: id " << serial.id[g.worst]
+              << (serial.kind[g.worst] == ParticleKind::fluid ? " (fluid)" : " (boundary)") << " at";
+    for (int k = 0; k < D; ++k)
+        std::cout << " " << serial.x[k][g.worst];
+    std::cout << " m; cuts along axis " << bounds.axis << ":";
+    for (double cut : bounds.cuts)
+        std::cout << " " << cut;
+    std::cout << "\n";
     EXPECT_TRUE(g.sameIds); // the same particles, kinds (and so masses) included
     EXPECT_LT(g.rmsOverDx, 1e-3);
     // A stale or missing halo shows at the slab bounds first: no single particle may be far off either.
@@ -140,6 +152,17 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
     const SlabBounds b = mdbcWallCuts(comm.size());
     expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 100, "cuda mDBC 3D");
+    // The noise floor: the serial engine against itself with another summation order (32 lanes per
+    // particle instead of the default), printed beside the decomposed run's agreement.
+    if (comm.rank() == 0) {
+        const ParticleSet<3> serial = runSerial(c, c.settings, 100, EngineChoice::cuda);
+        setenv("SPHFOAM_TPP", "32", 1);
+        const ParticleSet<3> lanes32 = runSerial(c, c.settings, 100, EngineChoice::cuda);
+        unsetenv("SPHFOAM_TPP");
+        const Agreement g = compare(lanes32, serial, c.meta.dx);
+        std::cout << "[ cuda mDBC 3D ] serial, 32 lanes against the default: RMS |dx| / dx = " << g.rmsOverDx
+                  << ", max |dx| / dx = " << g.maxOverDx << " (id " << serial.id[g.worst] << ")\n";
+    }
 }
 
 // SPHFOAM_HALO_OVERLAP=1 (CudaHaloOverlap.cu): the interior entries' forces run while the host exchanges the

@@ -1,5 +1,6 @@
 #include "engines/cpu/CpuEngine.hpp"
 #include "core/Error.hpp"
+#include "core/FloatSplit.hpp"
 #include "particles/DomainCheck.hpp"
 #include "physics/NeighbourContribution.hpp"
 #include <cmath>
@@ -7,15 +8,6 @@
 #include <fmt/format.h>
 
 namespace sph {
-
-namespace {
-// x rounded to the nearest float. Through a volatile: g++ 12 -O3 dropped a plain double(float(x)) in the
-// OpenMP loop of evaluateRates (measured: SPHFOAM_CPU_FLOAT_STATE=8 gave the bits of the plain run).
-double roundedToFloat(double x) {
-    volatile float f = float(x);
-    return double(f);
-}
-} // namespace
 
 template <int D> CpuEngine<D>::CpuEngine(const EngineSettings<D>& s) : s_(s) {
     if (const char* f = std::getenv("SPHFOAM_CPU_FLOAT_STATE"))

@@ -1,3 +1,4 @@
+#include "core/FloatSplit.hpp"
 #include "engines/cuda/CellSortKernels.cuh"
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
@@ -219,8 +220,9 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
         float p = pressureOverRho2OfDeviation(v_.prm.eos, drho);
         float x[3] = {0, 0, 0}, u[3] = {0, 0, 0}, lo[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
-            x[k] = float(ps.x[k][i]);
-            lo[k] = float(ps.x[k][i] - double(x[k])); // what the float cannot hold, to 24 more bits
+            const FloatSplit split = splitToFloat(ps.x[k][i]); // lo: what the float cannot hold
+            x[k] = split.hi;
+            lo[k] = split.lo;
             u[k] = float(ps.v[k][i]);
         }
         if (pinLo_) {
@@ -271,7 +273,7 @@ template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const Ti
             threadsPerParticle_ = t;
     }
     setupNeighbourList(); // the one-thread force kernel of the serial engine (CudaNeighbourList.cu)
-    fusedLeapfrog_ = s_.integrator == IntegratorType::leapfrog && !halo_ && fusedLeapfrogWanted();
+    fusedLeapfrog_ = s_.integrator == IntegratorType::leapfrog && !halo_ && fusedLeapfrogWanted(D);
     if (!halo_)
         buildGraph(); // -parallel steps are launched one by one (advanceDecomposed)
 }
@@ -287,12 +289,17 @@ bool compensatedPositions(bool caseWants) {
     return caseWants; // unset, or not 0 or 1
 }
 
-// The leapfrog corrector fused with the next drift (FusedLeapfrogKernels.cuh, bench/NOTES.md v18) where
-// SPHFOAM_FUSED_LEAPFROG=1; the separate kernels otherwise. Serial engine only (-parallel launches its
-// kernels one by one). Read at each setState.
-bool fusedLeapfrogWanted() {
+// The leapfrog corrector fused with the next drift (FusedLeapfrogKernels.cuh, bench/NOTES.md v18) in 2D, the
+// separate kernels in 3D, unless SPHFOAM_FUSED_LEAPFROG=0|1 overrides it. Measured on an H100 (session 19,
+// bench/RESULTS.md): +12 % at 1.29M and +15 % at 5.14M particles in 2D, where the integrator's bytes weigh
+// against a light force kernel; -3 % at 1.44M and 3.30M in 3D, where the fused kernel's extra registers cost
+// more than the bytes it saves. Serial engine only (-parallel launches its kernels one by one). Read at each
+// setState.
+bool fusedLeapfrogWanted(int dimension) {
     const char* env = std::getenv("SPHFOAM_FUSED_LEAPFROG");
-    return env && std::strcmp(env, "1") == 0;
+    if (env && (std::strcmp(env, "0") == 0 || std::strcmp(env, "1") == 0))
+        return env[0] == '1';
+    return dimension == 2;
 }
 
 template <int D> void CudaEngine<D>::enqueueStep() {

@@ -18,8 +18,9 @@ bool haloOverlapWanted(int ranks);
 // Whether the engine keeps the positions' low parts: the case's choice (gpu.positions), unless
 // SPHFOAM_COMPENSATED_POSITIONS=0|1 overrides it (CudaEngine.cu).
 bool compensatedPositions(bool caseWants);
-// SPHFOAM_FUSED_LEAPFROG=1: the leapfrog corrector fused with the next drift (CudaEngine.cu).
-bool fusedLeapfrogWanted();
+// Whether the leapfrog corrector runs fused with the next drift: by default in 2D (measured faster there, slower
+// in 3D), unless SPHFOAM_FUSED_LEAPFROG=0|1 overrides it (CudaEngine.cu).
+bool fusedLeapfrogWanted(int dimension);
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.
