@@ -196,14 +196,15 @@ if has variants; then
 fi
 if has targets; then
   log targets
-  # The four scaling targets of issue 3 at the defaults as committed, two rounds, with a round of compensated
-  # positions between them (SPHFOAM_COMPENSATED_POSITIONS=1: the cost of v16, off by default until measured).
-  # A round with the fused leapfrog step (SPHFOAM_FUSED_LEAPFROG=1, bench/NOTES.md v18) comes last.
-  for round in 1 compensated 2 fused; do
+  # The four scaling targets of issue 3 at the defaults as committed (rounds 1 and 2: the fused leapfrog in 2D,
+  # the separate kernels in 3D, skin 0.05), with a round of compensated positions between them
+  # (SPHFOAM_COMPENSATED_POSITIONS=1: the cost of v16) and last a round with the other leapfrog layout in each
+  # dimension (SPHFOAM_FUSED_LEAPFROG=0 in 2D, =1 in 3D; bench/NOTES.md v18).
+  for round in 1 compensated 2 otherLayout; do
     c=0; [[ $round == compensated ]] && c=1
-    f=0; [[ $round == fused ]] && f=1
-    echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-    echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    f2=; f3=; [[ $round == otherLayout ]] && { f2=0; f3=1; }
+    echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f2 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f3 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
 fi
 if has fused; then

@@ -67,7 +67,7 @@ struct SphSchemes {
     int ljP1 = 12;                     // -
     int ljP2 = 4;                      // -
     std::optional<double> ljR0;        // m; default: dx
-    double verletSkin = 0.1;           // -, GPU neighbour skin as a fraction of the kernel radius
+    double verletSkin = 0.05;          // -, GPU neighbour skin as a fraction of the kernel radius
     bool compensatedPositions = false; // gpu.positions: compensated (float + float low part) or float
     BoundaryType boundaryType = BoundaryType::lennardJones; // boundaryForce.type
     double mdbcDeterminantLimit = 1e-3;                     // -, boundaryForce.determinantLimit (mdbc)

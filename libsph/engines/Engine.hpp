@@ -24,7 +24,7 @@ template <int D> struct EngineSettings {
     double minDeltaT = 1e-12;          // s, a step below this is a numerical fault
     double rhoMinFactor = 0.5;         // fault when rho < rhoMinFactor * rho0 ...
     double rhoMaxFactor = 2.0;         // ... or rho > rhoMaxFactor * rho0
-    double verletSkin = 0.1;           // -, skin as a fraction of the kernel radius (CUDA engine)
+    double verletSkin = 0.05;          // -, skin as a fraction of the kernel radius (CUDA engine)
     bool compensatedPositions = false; // CUDA engine: float positions with float low parts (gpu.positions)
     CaseMeta meta;                     // domain used for the cell grid
     // mDBC (params.boundary == BoundaryType::mdbc): the ghost node of every boundary particle, by id

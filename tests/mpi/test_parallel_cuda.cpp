@@ -52,13 +52,15 @@ template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>
 
 template <int D>
 void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir, IntegratorType integrator,
-                                           SlabBounds bounds, long steps, const char* name) {
+                                           SlabBounds bounds, long steps, const char* name, double skin = -1) {
     std::string why;
     if (!everyRankHasAGpu(why))
         GTEST_SKIP() << "no usable CUDA device: " << why;
     const Communicator comm;
     SeededCase<D> c = seedCaseInMemory<D>(caseDir);
     c.settings.integrator = integrator;
+    if (skin >= 0) // the serial run too: both sort at every evaluation with no skin
+        c.settings.verletSkin = skin;
     const DecomposedRun<D> run = runDecomposed(c, c.settings, bounds, steps, 20, 0, EngineChoice::cuda);
     ASSERT_FALSE(run.fault);
     if (comm.rank() != 0)
@@ -163,6 +165,16 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
         std::cout << "[ cuda mDBC 3D ] serial, 32 lanes against the default: RMS |dx| / dx = " << g.rmsOverDx
                   << ", max |dx| / dx = " << g.maxOverDx << " (id " << serial.id[g.worst] << ")\n";
     }
+}
+
+// The same without a Verlet skin: every evaluation then makes a new halo (no values-only refreshes between
+// full ones), which tells whether a difference of MdbcMatchesSerialCuda comes from those refreshes.
+TEST(ParallelCuda, MdbcWithoutSkinMatchesSerialCuda) {
+    const Communicator comm;
+    const auto dir = sph::test::sourceDir() / "tests" / "data" / "damBreak3DMdbc";
+    const SeededCase<3> c = seedCaseInMemory<3>(dir);
+    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, mdbcWallCuts(comm.size()), 100,
+                                             "cuda mDBC 3D, no skin", 0.0);
 }
 
 // SPHFOAM_HALO_OVERLAP=1 (CudaHaloOverlap.cu): the interior entries' forces run while the host exchanges the

@@ -50,7 +50,7 @@ TEST(Dictionaries, ReadsDamBreakObstacle) {
     EXPECT_EQ(s.ljP2, 4);
     ASSERT_TRUE(s.ljR0.has_value());
     EXPECT_DOUBLE_EQ(*s.ljR0, 0.125);
-    EXPECT_DOUBLE_EQ(s.verletSkin, 0.1);
+    EXPECT_DOUBLE_EQ(s.verletSkin, 0.05);
     EXPECT_FALSE(s.compensatedPositions); // gpu.positions: float
 }
 
