@@ -29,7 +29,8 @@ struct Agreement {
     double rmsOverDx = 0, maxOverDx = 0;
     double maxRhoRelative = 0; // max |rho_a - rho_b| / rho_b
     bool sameIds = true;
-    std::size_t worst = 0; // the index of the particle furthest apart
+    std::size_t worst = 0;    // the index of the particle furthest apart
+    std::size_t worstRho = 0; // the index of the particle whose densities differ most
 };
 
 template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>& b, double dx) {
@@ -44,6 +45,8 @@ template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>
         if (std::sqrt(d2) / dx > g.maxOverDx)
             g.worst = i;
         g.maxOverDx = std::max(g.maxOverDx, std::sqrt(d2) / dx);
+        if (std::abs(a.rho[i] - b.rho[i]) / b.rho[i] > g.maxRhoRelative)
+            g.worstRho = i;
         g.maxRhoRelative = std::max(g.maxRhoRelative, std::abs(a.rho[i] - b.rho[i]) / b.rho[i]);
     }
     g.rmsOverDx = a.size() ? std::sqrt(sum2 / double(a.size())) / dx : 0.0;
@@ -79,7 +82,12 @@ void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir,
               << (serial.kind[g.worst] == ParticleKind::fluid ? " (fluid)" : " (boundary)") << " at";
     for (int k = 0; k < D; ++k)
         std::cout << " " << serial.x[k][g.worst];
-    std::cout << " m; cuts along axis " << bounds.axis << ":";
+    std::cout << " m; densities furthest apart: id " << serial.id[g.worstRho]
+              << (serial.kind[g.worstRho] == ParticleKind::fluid ? " (fluid)" : " (boundary)") << " at";
+    for (int k = 0; k < D; ++k)
+        std::cout << " " << serial.x[k][g.worstRho];
+    std::cout << " m, rho " << run.all.rho[g.worstRho] << " against " << serial.rho[g.worstRho]
+              << " kg/m^3; cuts along axis " << bounds.axis << ":";
     for (double cut : bounds.cuts)
         std::cout << " " << cut;
     std::cout << "\n";
@@ -154,6 +162,9 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     ASSERT_EQ(c.settings.params.boundary, BoundaryType::mdbc);
     const SlabBounds b = mdbcWallCuts(comm.size());
     expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 100, "cuda mDBC 3D");
+    // How the difference grows: after 1 and 10 steps (printed, and held to the same bounds)
+    for (long steps : {1L, 10L})
+        expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, steps, "cuda mDBC 3D, early");
     // The noise floor: the serial engine against itself with another summation order (32 lanes per
     // particle instead of the default), printed beside the decomposed run's agreement.
     if (comm.rank() == 0) {
