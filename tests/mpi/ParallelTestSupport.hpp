@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdlib>
 // Shared pieces of the MPI tests: the small 2D case, a decomposed run with the checks made at every
 // migration, and the comparison with a serial run.
 #include "../common/SourceDir.hpp"
@@ -58,6 +59,7 @@ template <int D> struct DecomposedRun {
     ParticleSet<D> all;     // rank 0: every particle at the end, sorted by id
     ParticleSet<D> owned;   // this rank's particles at the end
     SlabBounds bounds;      // at the end
+    double haloWidth = 0;   // m, the exchange's: the interaction radius plus mDBC's largest ghost offset
     long long migrated = 0; // particles that changed rank, all migrations together
     int migrations = 0;
     std::vector<std::string> problems; // rank 0: a lost or duplicated particle, after which migration
@@ -98,7 +100,10 @@ DecomposedRun<D> runDecomposed(const SeededCase<D>& c, const EngineSettings<D>& 
     const std::size_t n = c.particles.size();
     // as sphFoam -parallel: mDBC widens the halo by the largest ghost offset (shareBoundaryGhosts)
     const double ghostReach = s.ghosts ? maxGhostOffset(*s.ghosts, c.particles) : 0.0;
-    DomainExchange<D> ex(comm, bounds, interactionRadius(s.params) + ghostReach);
+    // SPHFOAM_TEST_HALO_EXTRA (m, a diagnostic): a wider halo than needed, which must change nothing
+    const char* extra = std::getenv("SPHFOAM_TEST_HALO_EXTRA");
+    out.haloWidth = interactionRadius(s.params) + ghostReach + (extra ? std::atof(extra) : 0.0);
+    DomainExchange<D> ex(comm, bounds, out.haloWidth);
     out.migrated += comm.sum((long long)ex.migrate(ps));
     checkIdSet(comm, ex, ps, n, "initial distribution", out.problems);
     std::string note;

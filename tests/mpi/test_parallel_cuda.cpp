@@ -76,7 +76,8 @@ void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir,
     std::cout << "[ " << name << " ] " << comm.size() << " CUDA ranks, " << steps << " steps, "
               << serial.size() << " particles: RMS |dx| / dx = " << g.rmsOverDx
               << ", max |dx| / dx = " << g.maxOverDx << ", max |drho| / rho = " << g.maxRhoRelative << ", "
-              << run.migrated << " migrated (the initial distribution included)\n";
+              << run.migrated << " migrated (the initial distribution included), halo " << run.haloWidth
+              << " m\n";
     // Where the worst particle is says which cause to look at: next to a cut (the halo) or to a wall (mDBC).
     std::cout << "[ " << name << " ] furthest apart: id " << serial.id[g.worst]
               << (serial.kind[g.worst] == ParticleKind::fluid ? " (fluid)" : " (boundary)") << " at";
@@ -165,6 +166,11 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     // How the difference grows: after 1 and 10 steps (printed, and held to the same bounds)
     for (long steps : {1L, 10L})
         expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, steps, "cuda mDBC 3D, early");
+    // A halo 0.3 m wider than the exchange needs: if this agrees where the committed width does not, the
+    // CUDA ranks' mDBC needs fluid beyond the interaction radius plus the largest ghost offset.
+    setenv("SPHFOAM_TEST_HALO_EXTRA", "0.3", 1);
+    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 10, "cuda mDBC 3D, halo + 0.3 m");
+    unsetenv("SPHFOAM_TEST_HALO_EXTRA");
     // The noise floor: the serial engine against itself with another summation order (32 lanes per
     // particle instead of the default), printed beside the decomposed run's agreement.
     if (comm.rank() == 0) {
