@@ -1,5 +1,4 @@
 #pragma once
-#include <cstdlib>
 // Shared pieces of the MPI tests: the small 2D case, a decomposed run with the checks made at every
 // migration, and the comparison with a serial run.
 #include "../common/SourceDir.hpp"
@@ -9,6 +8,7 @@
 #include "physics/NeighbourContribution.hpp"
 #include "run/CaseSetup.hpp"
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
