@@ -55,7 +55,8 @@ template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>
 
 template <int D>
 void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir, IntegratorType integrator,
-                                           SlabBounds bounds, long steps, const char* name, double skin = -1) {
+                                           SlabBounds bounds, long steps, const char* name,
+                                           double skin = -1) {
     std::string why;
     if (!everyRankHasAGpu(why))
         GTEST_SKIP() << "no usable CUDA device: " << why;

@@ -18,9 +18,10 @@ struct Row2 {
     float x, y;
 };
 
-// Positions of a 2D set, split as setState splits them: hi rows and lo rows, with a pressure-like power in the
-// fourth column (setState's equation of state), which keeps g++ from vectorising the loop across particles:
-// its scalar form, and the remainder iterations of a vectorised one, are where the rounding was dropped.
+// Positions of a 2D set, split as setState splits them: hi rows and lo rows, with a pressure-like power in
+// the fourth column (setState's equation of state), which keeps g++ from vectorising the loop across
+// particles: its scalar form, and the remainder iterations of a vectorised one, are where the rounding was
+// dropped.
 void splitRows(const std::vector<double> (&x)[2], std::vector<Row4>& hiRows, std::vector<Row2>& loRows) {
     const long long n = (long long)x[0].size();
 #pragma omp parallel for schedule(static)

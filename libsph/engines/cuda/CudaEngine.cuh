@@ -18,8 +18,8 @@ bool haloOverlapWanted(int ranks);
 // Whether the engine keeps the positions' low parts: the case's choice (gpu.positions), unless
 // SPHFOAM_COMPENSATED_POSITIONS=0|1 overrides it (CudaEngine.cu).
 bool compensatedPositions(bool caseWants);
-// Whether the leapfrog corrector runs fused with the next drift: by default in 2D (measured faster there, slower
-// in 3D), unless SPHFOAM_FUSED_LEAPFROG=0|1 overrides it (CudaEngine.cu).
+// Whether the leapfrog corrector runs fused with the next drift: by default in 2D (measured faster there,
+// slower in 3D), unless SPHFOAM_FUSED_LEAPFROG=0|1 overrides it (CudaEngine.cu).
 bool fusedLeapfrogWanted(int dimension);
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
