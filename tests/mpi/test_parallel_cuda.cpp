@@ -158,6 +158,11 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     // mDBC walls: the halo widened by the largest ghost offset, each rank's wall densities from its owned and
     // halo fluid, then a second values-only exchange to the halo copies. Cuts near the tank wall (x = 3.22 m)
     // put a wall on one rank and the fluid at its ghosts on another (as ParallelMdbc.* on CPU ranks).
+    // The skip is here, not only in the helper (whose GTEST_SKIP leaves the helper alone): the serial runs
+    // below need a device too.
+    std::string why;
+    if (!everyRankHasAGpu(why))
+        GTEST_SKIP() << "no usable CUDA device: " << why;
     const Communicator comm;
     const auto dir = sph::test::sourceDir() / "tests" / "data" / "damBreak3DMdbc";
     const SeededCase<3> c = seedCaseInMemory<3>(dir);
