@@ -212,18 +212,23 @@ if has fused; then
   # The leapfrog corrector fused with the next drift (SPHFOAM_FUSED_LEAPFROG=1, bench/NOTES.md v18) against the
   # separate kernels, alternating, two rounds each, at the target sizes; then its bit-identity tests and
   # memcheck and racecheck over them.
-  for round in separate fused separate fused; do
+  # FUSED_AB=0: the tests and the sanitizers only.
+  rounds="separate fused separate fused"; [[ ${FUSED_AB:-1} == 0 ]] && rounds=
+  for round in $rounds; do
     f=0; [[ $round == fused ]] && f=1
     echo "2D $round: $(SPHFOAM_FUSED_LEAPFROG=$f $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D $round: $(SPHFOAM_FUSED_LEAPFROG=$f $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/fused.log"
   $B/tests/sphGpuTests --gtest_filter='CudaFusedLeapfrog.*' 2>&1 | tee "$OUTDIR/fused-tests.log" | grep -E "fused leapfrog|OK|FAILED|Expected|Which is|actual" | head -20
-  # racecheck on the short fault test only (~30 steps a run): its host memory grows with the launches checked
+  # memcheck over a full identity test and the fault test; racecheck over the 2D and 3D identity tests at 40
+  # steps an advance (SPHFOAM_TEST_FUSED_STEPS: its host memory grows with the launches it checks, and the
+  # 400-step runs, or the fault test's 80 graphs launched at once, took the machine's 128 GiB)
   for tool in memcheck racecheck; do
-    filter='CudaFusedLeapfrog.AFault*'
-    [[ $tool == memcheck ]] && filter='CudaFusedLeapfrog.EqualsTheSeparateKernels2D:CudaFusedLeapfrog.AFault*'
-    compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-fused.log" 2>&1
-    echo "$tool fused rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-fused.log" | tail -1)"
+    filter='CudaFusedLeapfrog.EqualsTheSeparateKernels2D:CudaFusedLeapfrog.AFault*'
+    [[ $tool == racecheck ]] && filter='CudaFusedLeapfrog.EqualsTheSeparateKernels2D:CudaFusedLeapfrog.EqualsTheSeparateKernels3D'
+    steps=; [[ $tool == racecheck ]] && steps=${RACECHECK_FUSED_STEPS:-40}
+    SPHFOAM_TEST_FUSED_STEPS=$steps compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$filter" > "$OUTDIR/sanitizer-$tool-fused.log" 2>&1
+    echo "$tool fused rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-fused.log" | tail -1); $(grep -cE 'OK \]' "$OUTDIR/sanitizer-$tool-fused.log") ok; $(grep -E 'fused leapfrog\]' "$OUTDIR/sanitizer-$tool-fused.log" | tr '\n' ' ')"
   done
 fi
 if has skin; then

@@ -91,6 +91,15 @@ void expectIdentical(const FusedRun<D>& fused, const FusedRun<D>& separate, cons
         what, (long long)fused.ts.step, fused.ts.time, fused.ps.size(), bad, badRates);
 }
 
+// Steps per advance: 400, or SPHFOAM_TEST_FUSED_STEPS (at least 20) for compute-sanitizer racecheck, whose host
+// memory grows with the launches it checks (bench/gpu_run.sh stage fused; the 400-step runs took the lent
+// machine's 128 GiB).
+long fusedTestSteps() {
+    const char* env = std::getenv("SPHFOAM_TEST_FUSED_STEPS");
+    const long n = env ? std::atol(env) : 400;
+    return n >= 20 ? n : 400;
+}
+
 template <int D> void expectFusedEqualsSeparate(const std::filesystem::path& dir, bool compensated) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<D>(dir);
@@ -99,15 +108,16 @@ template <int D> void expectFusedEqualsSeparate(const std::filesystem::path& dir
     unsetenv("SPHFOAM_COMPENSATED_POSITIONS"); // the case setting above decides
     // Three advances: two land on target times inside a graph of 25 steps, the third ends on the step
     // limit; 400 steps of a collapsing column use up the Verlet skin several times.
-    const double t1 = 137.5 * c.settings.deltaT, t2 = 2.1 * t1;
+    const long steps = fusedTestSteps();
+    const double t1 = 137.5 * c.settings.deltaT * double(steps) / 400.0, t2 = 2.1 * t1;
     const std::vector<double> targets{t1, t2, 1e9};
-    const FusedRun<D> fused = runLeapfrog(c, true, targets, 400),
-                      separate = runLeapfrog(c, false, targets, 400);
+    const FusedRun<D> fused = runLeapfrog(c, true, targets, steps),
+                      separate = runLeapfrog(c, false, targets, steps);
     ASSERT_FALSE(separate.results.back().fault) << separate.results.back().faultMessage;
     ASSERT_EQ(separate.times.size(), 3u);
     EXPECT_EQ(separate.times[0].time, t1) << "the first advance lands on its target";
     EXPECT_EQ(separate.times[1].time, t2) << "the second advance lands on its target";
-    EXPECT_EQ(separate.results.back().steps, 400);
+    EXPECT_EQ(separate.results.back().steps, steps);
     expectIdentical(fused, separate, compensated ? "compensated positions" : "float positions");
 }
 
