@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets queue fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -206,6 +206,20 @@ if has targets; then
     echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f2 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
     echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f3 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
+fi
+if has queue; then
+  log queue
+  # The hit-queue force kernel (QueuedForceKernel.cuh, bench/NOTES.md v19): its bit-identity test, then 3D at
+  # the target sizes with the queue (the default), the plain cell walk, and the neighbour list; 2D with and
+  # without the queue.
+  (cd $B && ./tests/sphGpuTests --gtest_filter='CudaStencil.QueuedForce*:CudaStencil.NeighbourList*' 2>&1 | grep -E "OK|FAILED|PASSED|Expected|Which is|error" | head -20)
+  for cfg in "1 0" "0 0" "0 1"; do
+    set -- $cfg
+    echo "3D queue=$1 list=$2: $(SPHFOAM_FORCE_QUEUE=$1 SPHFOAM_NEIGHBOUR_LIST=$2 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds ${QUEUE_SECONDS:-1.0} | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done
+  for q in 1 0; do
+    echo "2D queue=$q: $(SPHFOAM_FORCE_QUEUE=$q $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+  done
 fi
 if has fused; then
   log fused

@@ -3,6 +3,7 @@
 // switch the environment between two engines.
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
+#include "engines/cuda/QueuedForceKernel.cuh"
 #include "engines/cuda/StepKernels.cuh"
 #include <cstdlib>
 
@@ -27,6 +28,16 @@ bool forceGenericOnly() {
     return generic;
 }
 
+// The one-thread kernel with the hit queue (QueuedForceKernel.cuh, bench/NOTES.md v19) where no neighbour
+// list is built: SPHFOAM_FORCE_QUEUE=0|1 overrides the default, on in 3D and off in 2D (read at each launch
+// and at setState; a test switches it between two engines).
+bool forceQueueWanted(int dimension) {
+    const char* env = std::getenv("SPHFOAM_FORCE_QUEUE");
+    if (env && (env[0] == '0' || env[0] == '1') && env[1] == 0)
+        return env[0] == '1';
+    return dimension == 3;
+}
+
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
     static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce,
@@ -35,6 +46,17 @@ template <int D, int TPP> struct ForceLaunch {
             const auto& p = v.prm;
             const bool generic = forceGenericOnly();
             const int minBlocks = forceMinBlocks();
+            if (!v.list.entries && forceQueueWanted(D)) { // kQueueBlock == kRankBlock
+                if (!generic && minBlocks == 8 && BenchScheme::matches(p))
+                    kForceQueued<D, 8, BenchScheme>
+                        <<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else if (!generic && minBlocks == 8 && DbcScheme::matches(p))
+                    kForceQueued<D, 8, DbcScheme>
+                        <<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                else
+                    kForceQueued<D, 1><<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
+                return;
+            }
             if (minBlocks == 10)
                 kForceThread<D, 10><<<rankBlocks(n), kRankBlock, 0, s>>>(v, a, b, reduce, onlyIf);
             else if (minBlocks == 12)
