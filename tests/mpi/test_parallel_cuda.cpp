@@ -6,9 +6,11 @@
 // slab bound run in another order than in the serial run: float round-off, which a dam break amplifies.
 // The bound is issue 3's for the CUDA engine against the CPU engine: RMS position difference below 1e-3 dx.
 #include "ParallelTestSupport.hpp"
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <gtest/gtest.h>
+#include <vector>
 
 namespace sph::test {
 namespace {
@@ -53,6 +55,40 @@ template <int D> Agreement compare(const ParticleSet<D>& a, const ParticleSet<D>
     return g;
 }
 
+// The `count` particles whose densities differ most between a (decomposed) and b (serial), with their
+// kinds, positions and velocity differences: whether a difference sits at a cut, at a wall, or in the fluid's
+// velocities too (printed by the short runs of MdbcMatchesSerialCuda, to find its cause).
+template <int D>
+void printLargestDensityDifferences(const ParticleSet<D>& a, const ParticleSet<D>& b, int count) {
+    std::vector<std::size_t> order(a.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    auto drho = [&](std::size_t i) { return std::abs(a.rho[i] - b.rho[i]); };
+    const std::size_t k = std::min<std::size_t>(std::size_t(count), order.size());
+    std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
+                      [&](std::size_t x, std::size_t y) { return drho(x) > drho(y); });
+    double maxDvFluid = 0, maxDvBoundary = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        double dv2 = 0;
+        for (int d = 0; d < D; ++d)
+            dv2 += (a.v[d][i] - b.v[d][i]) * (a.v[d][i] - b.v[d][i]);
+        double& m = b.kind[i] == ParticleKind::fluid ? maxDvFluid : maxDvBoundary;
+        m = std::max(m, std::sqrt(dv2));
+    }
+    std::cout << "  max |dv|: fluid " << maxDvFluid << " m/s, boundary " << maxDvBoundary << " m/s\n";
+    for (std::size_t r = 0; r < k; ++r) {
+        const std::size_t i = order[r];
+        std::cout << "  id " << b.id[i] << (b.kind[i] == ParticleKind::fluid ? " fluid" : " boundary")
+                  << " at";
+        for (int d = 0; d < D; ++d)
+            std::cout << " " << b.x[d][i];
+        std::cout << ": rho " << a.rho[i] << " / " << b.rho[i] << ", v";
+        for (int d = 0; d < D; ++d)
+            std::cout << " " << a.v[d][i] << "/" << b.v[d][i];
+        std::cout << "\n";
+    }
+}
+
 template <int D>
 void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir, IntegratorType integrator,
                                            SlabBounds bounds, long steps, const char* name,
@@ -93,6 +129,8 @@ void expectDecomposedCudaMatchesSerialCuda(const std::filesystem::path& caseDir,
     for (double cut : bounds.cuts)
         std::cout << " " << cut;
     std::cout << "\n";
+    if (steps <= 10)
+        printLargestDensityDifferences(run.all, serial, 8);
     EXPECT_TRUE(g.sameIds); // the same particles, kinds (and so masses) included
     EXPECT_LT(g.rmsOverDx, 1e-3);
     // A stale or missing halo shows at the slab bounds first: no single particle may be far off either.
