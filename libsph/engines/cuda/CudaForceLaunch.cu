@@ -29,13 +29,14 @@ bool forceGenericOnly() {
 }
 
 // The one-thread kernel with the hit queue (QueuedForceKernel.cuh, bench/NOTES.md v19) where no neighbour
-// list is built: SPHFOAM_FORCE_QUEUE=0|1 overrides the default, on in 3D and off in 2D (read at each launch
-// and at setState; a test switches it between two engines).
-bool forceQueueWanted(int dimension) {
+// list is built, with SPHFOAM_FORCE_QUEUE=1 only: measured slower than the plain cell walk on an H200 in
+// session 20 (3D -5.0 % at 1.44M and -6.4 % at 3.30M, 2D -15 %), kept as an opt-in for its profile
+// (gpu_run.sh stage qprofile). Read at each launch and at setState (a test switches it between two engines).
+bool forceQueueWanted() {
     const char* env = std::getenv("SPHFOAM_FORCE_QUEUE");
     if (env && (env[0] == '0' || env[0] == '1') && env[1] == 0)
         return env[0] == '1';
-    return dimension == 3;
+    return false; // in 2D and 3D alike, until a profile shows how to make it pay
 }
 
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
@@ -46,7 +47,7 @@ template <int D, int TPP> struct ForceLaunch {
             const auto& p = v.prm;
             const bool generic = forceGenericOnly();
             const int minBlocks = forceMinBlocks();
-            if (!v.list.entries && forceQueueWanted(D)) { // kQueueBlock == kRankBlock
+            if (!v.list.entries && forceQueueWanted()) { // kQueueBlock == kRankBlock
                 if (!generic && minBlocks == 8 && BenchScheme::matches(p))
                     kForceQueued<D, 8, BenchScheme>
                         <<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);

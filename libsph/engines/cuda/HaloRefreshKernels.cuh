@@ -1,8 +1,8 @@
 #pragma once
-// The kernels of the CUDA engine's halo refresh as one rank of sphFoam -parallel (CudaHaloRefresh.cu, the only
-// translation unit that includes this header): the owned entries back in setState order, the extent and band
-// tests of the exchange, the gathers of the halo candidates and the scatter of the halo values into their
-// sorted entries.
+// The kernels of the CUDA engine's halo refresh as one rank of sphFoam -parallel (CudaHaloRefresh.cu, the
+// only translation unit that includes this header): the owned entries back in setState order, the extent and
+// band tests of the exchange, the gathers of the halo candidates and the scatter of the halo values into
+// their sorted entries.
 #include "engines/cuda/CudaEngine.cuh"
 #include "engines/cuda/DeviceView.cuh"
 #include "engines/cuda/StepControl.hpp"
@@ -13,7 +13,6 @@
 namespace sph::cuda {
 
 namespace {
-
 
 // dst[setState index] = src[entry] for the owned entries (halo entries are dropped).
 template <class T> __global__ void kToSetStateOrder(int n, const std::uint32_t* slot, const T* src, T* dst) {

@@ -15,7 +15,11 @@
 // reached by all 32 lanes. Each lane still visits exactly its own rows, clipped as forEachCellRow clips them,
 // in increasing row order and increasing entry order within a row: its hits come in increasing entry order,
 // as in the plain cell walk and the neighbour list, so the sums are the same bit for bit
-// (CudaStencil.QueuedForceEqualsThePlainKernel).
+// (CudaStencil.QueuedForceEqualsThePlainKernel, passed on an H200 in session 20).
+//
+// Measured slower than the plain walk (session 20, H200: 3D -5 to -6 %, 2D -15 %), so it runs only with
+// SPHFOAM_FORCE_QUEUE=1 (CudaForceLaunch.cu); why the estimate failed is not yet profiled (gpu_run.sh stage
+// qprofile compares the two kernels' instructions, active lanes and stalls).
 #include "engines/cuda/StepKernels.cuh"
 
 namespace sph::cuda {
