@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets queue walk3d qprofile mdbcdiag fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets walk3d mdbcdiag fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -207,43 +207,16 @@ if has targets; then
     echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f3 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
 fi
-if has queue; then
-  log queue
-  # The hit-queue force kernel (QueuedForceKernel.cuh, bench/NOTES.md v19): its bit-identity test, then 3D at
-  # the target sizes with the queue (the default), the plain cell walk, and the neighbour list; 2D with and
-  # without the queue.
-  (cd $B && ./tests/sphGpuTests --gtest_filter='CudaStencil.QueuedForce*' 2>&1 | grep -E "OK|FAILED|PASSED|Expected|Which is|error" | head -20)
-  for cfg in "1 0" "0 0" "0 1"; do
-    set -- $cfg
-    echo "3D queue=$1 list=$2: $(SPHFOAM_FORCE_QUEUE=$1 SPHFOAM_NEIGHBOUR_LIST=$2 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds ${QUEUE_SECONDS:-1.0} | grep -E '^ +[0-9]' | tr '\n' ' ')"
-  done
-  for q in 1 0; do
-    echo "2D queue=$q: $(SPHFOAM_FORCE_QUEUE=$q $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 0.5 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-  done
-fi
 if has walk3d; then
   log walk3d
   # The 3D cell walk (no neighbour list: issue 3's 128 B per particle) at 3.30M under the engine's knobs: the
-  # skin, lanes per particle, the register cap, cells per reach, and the hit queue with a smaller skin.
-  w3() { echo "3D walk $1: $(env SPHFOAM_NEIGHBOUR_LIST=0 SPHFOAM_FORCE_QUEUE=0 $2 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.003 -seconds 0.5 $3 | grep -E '^ +[0-9]' | tr '\n' ' ')"; }
+  # skin, lanes per particle, the register cap and cells per reach.
+  w3() { echo "3D walk $1: $(env SPHFOAM_NEIGHBOUR_LIST=0 $2 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.003 -seconds 0.5 $3 | grep -E '^ +[0-9]' | tr '\n' ' ')"; }
   w3 "defaults" "" ""
   for sk in 0.02 0.03 0.04; do w3 "skin $sk" "" "-skin $sk"; done
   for t in 4 8; do w3 "TPP $t" "SPHFOAM_TPP=$t" ""; done
   for mb in 1 10; do w3 "minblocks $mb" "SPHFOAM_FORCE_MINBLOCKS=$mb" ""; done
   w3 "R 2" "SPHFOAM_CELLS_PER_REACH=2" ""
-  w3 "queue, skin 0.03" "SPHFOAM_FORCE_QUEUE=1" "-skin 0.03"
-fi
-if has qprofile; then
-  log qprofile
-  # One force launch each of the plain cell walk (kForceThread) and the hit queue (kForceQueued), 3D 1.44M,
-  # no neighbour list: instructions, lanes active per instruction, issue rate, stalls (bench/NOTES.md v19).
-  S="--section SpeedOfLight --section Occupancy --section WarpStateStats --section LaunchStats --section InstructionStats --metrics smsp__thread_inst_executed_per_inst_executed.ratio,smsp__inst_executed.sum"
-  for q in 0 1; do
-    k=kForceThread; [[ $q == 1 ]] && k=kForceQueued
-    SPHFOAM_NEIGHBOUR_LIST=0 SPHFOAM_FORCE_QUEUE=$q ncu $S --kernel-name regex:$k --launch-skip 0 --launch-count 1 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004 -seconds 0.1 > "$OUTDIR/ncu-queue$q.txt" 2>&1
-    echo "--- queue=$q ($k)"
-    grep -E "thread_inst_executed_per|inst_executed.sum|Duration|Registers Per|Achieved Occupancy|Theoretical Occupancy|Executed Ipc A|Issue Slots Busy|Warp Cycles Per Issued|Stall|No Eligible|Shared Memory Configuration Size|Block Limit Shared" "$OUTDIR/ncu-queue$q.txt" | head -24
-  done
 fi
 if has mdbcdiag; then
   log mdbcdiag

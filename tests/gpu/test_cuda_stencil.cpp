@@ -39,8 +39,7 @@ class ScopedEnv {
 template <int D>
 test::EngineRun<D> run(const test::LoadedCase<D>& c, long steps, bool full, const char* R, const char* tpp,
                        const char* minBlocks = "1", const char* list = "0",
-                       const char* listCapacity = nullptr, const char* queue = "0") {
-    ScopedEnv hq("SPHFOAM_FORCE_QUEUE", queue);
+                       const char* listCapacity = nullptr) {
     ScopedEnv q("SPHFOAM_FORCE_MINBLOCKS", minBlocks);
     ScopedEnv l("SPHFOAM_NEIGHBOUR_LIST", list);
     std::optional<ScopedEnv> lc;
@@ -157,49 +156,5 @@ TEST(CudaStencil, NeighbourListEqualsTheCellWalk) {
     {
         SCOPED_TRACE("damBreak3DMdbc");
         check(run<3>(mdbc, 60, false, "3", "1"), run<3>(mdbc, 60, false, "3", "1", "1", "1"));
-    }
-}
-
-// The one-thread kernel with the hit queue (QueuedForceKernel.cuh, bench/NOTES.md v19) visits each particle's
-// own clipped rows in the same order and queues its hits in order: the same sums as the plain cell walk, bit
-// for bit, for the generic kernel (the seed's Gaussian and Lennard-Jones walls, 2D), the new cases' scheme
-// (DBC boundary entries take their density rate through the queue too), the benchmark's scheme under the
-// register cap (its compile-time variant), the full stencil, R = 2, and mDBC in 3D.
-TEST(CudaStencil, QueuedForceEqualsThePlainKernel) {
-    SPH_REQUIRE_GPU();
-    auto plainAndQueued = [](const auto& c, long steps, const char* R, const char* minBlocks, bool full) {
-        const auto plain = run(c, steps, full, R, "1", minBlocks, "0", nullptr, "0");
-        const auto queued = run(c, steps, full, R, "1", minBlocks, "0", nullptr, "1");
-        expectIdentical(queued, plain);
-    };
-    {
-        SCOPED_TRACE("damBreakObstacle (generic kernel)");
-        plainAndQueued(test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle"), 300, "3", "1", false);
-    }
-    {
-        SCOPED_TRACE("damBreak2D, 64-register cap (DBC variant)");
-        plainAndQueued(test::loadCase<2>(test::sourceDir() / "cases/damBreak2D"), 200, "3", "8", false);
-    }
-    auto small3 = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
-    {
-        SCOPED_TRACE("damBreak3DSmall");
-        plainAndQueued(small3, 150, "3", "1", false);
-    }
-    {
-        SCOPED_TRACE("damBreak3DSmall, R = 2, full stencil");
-        plainAndQueued(small3, 150, "2", "1", true);
-    }
-    {
-        auto bench = small3;
-        bench.settings.params.densityDiffusion =
-            DensityDiffusionType::fourtakas2019; // the benchmark's scheme
-        bench.settings.params.delta = 0.1;
-        SCOPED_TRACE("damBreak3DSmall, benchmark scheme, 64-register cap");
-        plainAndQueued(bench, 150, "3", "8", false);
-    }
-    {
-        SCOPED_TRACE("damBreak3DMdbc");
-        plainAndQueued(test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DMdbc"), 60, "3", "1",
-                       false);
     }
 }

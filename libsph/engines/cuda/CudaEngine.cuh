@@ -21,9 +21,6 @@ bool compensatedPositions(bool caseWants);
 // Whether the leapfrog corrector runs fused with the next drift: by default in 2D (measured faster there,
 // slower in 3D), unless SPHFOAM_FUSED_LEAPFROG=0|1 overrides it (CudaEngine.cu).
 bool fusedLeapfrogWanted(int dimension);
-// Whether the one-thread force kernel without a neighbour list queues its hits (QueuedForceKernel.cuh): only
-// with SPHFOAM_FORCE_QUEUE=1 (measured slower than the plain walk, bench/NOTES.md v19; CudaForceLaunch.cu).
-bool forceQueueWanted();
 
 // Launch size of the rank engine's per-entry kernels (halo refresh, overlap, decomposed steps): at least one
 // block, since a rank may hold no particle.

@@ -3,7 +3,6 @@
 // switch the environment between two engines.
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
-#include "engines/cuda/QueuedForceKernel.cuh"
 #include "engines/cuda/StepKernels.cuh"
 #include <cstdlib>
 
@@ -28,17 +27,6 @@ bool forceGenericOnly() {
     return generic;
 }
 
-// The one-thread kernel with the hit queue (QueuedForceKernel.cuh, bench/NOTES.md v19) where no neighbour
-// list is built, with SPHFOAM_FORCE_QUEUE=1 only: measured slower than the plain cell walk on an H200 in
-// session 20 (3D -5.0 % at 1.44M and -6.4 % at 3.30M, 2D -15 %), kept as an opt-in for its profile
-// (gpu_run.sh stage qprofile). Read at each launch and at setState (a test switches it between two engines).
-bool forceQueueWanted() {
-    const char* env = std::getenv("SPHFOAM_FORCE_QUEUE");
-    if (env && (env[0] == '0' || env[0] == '1') && env[1] == 0)
-        return env[0] == '1';
-    return false; // in 2D and 3D alike, until a profile shows how to make it pay
-}
-
 // Launches the force kernel of TPP lanes per particle (1: one thread per particle).
 template <int D, int TPP> struct ForceLaunch {
     static void run(int n, cudaStream_t s, const DeviceView<D>& v, float4* a, float4* b, int reduce,
@@ -47,17 +35,6 @@ template <int D, int TPP> struct ForceLaunch {
             const auto& p = v.prm;
             const bool generic = forceGenericOnly();
             const int minBlocks = forceMinBlocks();
-            if (!v.list.entries && forceQueueWanted()) { // kQueueBlock == kRankBlock
-                if (!generic && minBlocks == 8 && BenchScheme::matches(p))
-                    kForceQueued<D, 8, BenchScheme>
-                        <<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else if (!generic && minBlocks == 8 && DbcScheme::matches(p))
-                    kForceQueued<D, 8, DbcScheme>
-                        <<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                else
-                    kForceQueued<D, 1><<<rankBlocks(n), kQueueBlock, 0, s>>>(v, a, b, reduce, onlyIf);
-                return;
-            }
             if (minBlocks == 10)
                 kForceThread<D, 10><<<rankBlocks(n), kRankBlock, 0, s>>>(v, a, b, reduce, onlyIf);
             else if (minBlocks == 12)

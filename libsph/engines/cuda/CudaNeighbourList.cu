@@ -77,11 +77,11 @@ template <int D> __global__ void kBuildNeighbourList(DeviceView<D> v, std::uint3
 // Unset: on in 3D, off in 2D, as measured on an H100 in session 10 (bench/NOTES.md v14): with the register
 // cap, +7.0 % (1.44M) and +11.1 % (3.30M) in 3D, but -2.6 % and -1.3 % in 2D, where ~22 neighbours per
 // particle leave little for the list to save and its reads cost more than the cell walk's. The list is built
-// only where the card has room (~1.1 KB a particle in 3D); the hit queue (v19, SPHFOAM_FORCE_QUEUE=1) meant
-// to remove the same divergence without it was measured slower (session 20) and is off unless asked for.
+// only where the card has room (~1.1 KB a particle in 3D); a hit queue meant to remove the same divergence
+// without it was measured slower (bench/NOTES.md v19) and removed.
 bool listWanted(int dim) {
     const char* env = std::getenv("SPHFOAM_NEIGHBOUR_LIST");
-    return env ? std::atoi(env) == 1 : dim == 3 && !forceQueueWanted(); // the queue: only if asked
+    return env ? std::atoi(env) == 1 : dim == 3;
 }
 } // namespace
 
