@@ -41,22 +41,6 @@ template <int D> __device__ __forceinline__ bool inForcePass(const DeviceView<D>
     return v.forcePass < 0 || int(v.edge[i]) == v.forcePass;
 }
 
-// What neighbour entry j (its A row aj already loaded) adds to the rates of entry i (state si) in the
-// one-thread force kernels: the whole pair term for a fluid i, only the density rate for a DBC boundary i.
-template <int D, class Scheme>
-__device__ __forceinline__ void addNeighbourRates(const DeviceView<D>& v, const FluidState<D, float>& si,
-                                                  bool iBoundary, std::uint32_t j, float4 aj,
-                                                  ParticleRates<D, float>& r) {
-    const float4 bj = __ldg(&v.B[j]);
-    const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
-    const FluidState<D, float> sj = fluidStateFromRow<D, float>(v.prm, xyz<D>(aj), xyz<D>(bj), aj.w, bj.w,
-                                                                boundary ? v.massBoundary : v.massFluid);
-    if (iBoundary)
-        accumulateBoundaryDensity<D, float, Scheme>(v.prm, si, sj, boundary, r);
-    else
-        accumulateNeighbour<D, float, Scheme>(v.prm, si, sj, boundary, r);
-}
-
 // One thread per particle, for cases large enough to fill the GPU. Measured faster there than the lane groups
 // below (bench/NOTES.md, v3): the divergent pair branch costs less than the groups' ballots and queue
 // traffic (a per-thread hit queue in local memory, v11, was slower still). MinBlocks > 1 caps the registers
@@ -83,8 +67,16 @@ __global__ void __launch_bounds__(128, MinBlocks)
         const float reach2 = fmaxf(prm.kernel.radius * prm.kernel.radius, prm.lj.r0 * prm.lj.r0);
         forEachForceCandidate<D>(v, i, si.x, [&](std::uint32_t j) {
             const float4 aj = __ldg(&v.A[j]);
-            if (norm2(si.x - xyz<D>(aj)) < reach2)
-                addNeighbourRates<D, Scheme>(v, si, iBoundary, j, aj, r);
+            if (norm2(si.x - xyz<D>(aj)) < reach2) {
+                const float4 bj = __ldg(&v.B[j]);
+                const bool boundary = __ldg(&v.slot[j]) & kBoundaryBit;
+                const FluidState<D, float> sj = fluidStateFromRow<D, float>(
+                    prm, xyz<D>(aj), xyz<D>(bj), aj.w, bj.w, boundary ? v.massBoundary : v.massFluid);
+                if (iBoundary)
+                    accumulateBoundaryDensity<D, float, Scheme>(prm, si, sj, boundary, r);
+                else
+                    accumulateNeighbour<D, float, Scheme>(prm, si, sj, boundary, r);
+            }
         });
         if (!iBoundary)
             finishRates(prm, r);
