@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One call on the GPU machine: configure and build for sm_90 (+PTX), check the machine code, run the GPU tests,
 # compute-sanitizer, and the benchmarks. Usage: bash bench/gpu_run.sh [stages...]
-# stages: build tests ab sanitize racecheck mpi regcap seed targets walk3d mdbcdiag fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
+# stages: build tests ab sanitize racecheck mpi regcap seed targets walk3d cellsplit mdbcdiag fused skin split diag scale2d scale3d tune profile forceab cells variants big   (default: build tests sanitize seed scale2d scale3d big). Logs go to $OUT (or ./gpu-out).
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -217,6 +217,32 @@ if has walk3d; then
   for t in 4 8; do w3 "TPP $t" "SPHFOAM_TPP=$t" ""; done
   for mb in 1 10; do w3 "minblocks $mb" "SPHFOAM_FORCE_MINBLOCKS=$mb" ""; done
   w3 "R 2" "SPHFOAM_CELLS_PER_REACH=2" ""
+fi
+if has cellsplit; then
+  log cellsplit
+  # v20: cells split in two along x with the 16-bit cell table (SPHFOAM_CELL_SPLIT_X=2, the default) against
+  # the same tree unsplit (=1) and the baseline binary of the commit before (build-base-carry, made by
+  # bench/prebuild_base.sh and carried), alternating, two rounds, at issue 3's four target sizes: 3D with the
+  # cell walk (SPHFOAM_NEIGHBOUR_LIST=0, within 128 B per particle) and with the defaults, 2D with the
+  # defaults. Then the new sort kernels under memcheck, initcheck and racecheck.
+  base=build-base-carry/applications/sphBenchmark
+  [[ -x $base ]] || { echo "cellsplit: no $base"; base=; }
+  bl() { LD_LIBRARY_PATH=$PWD/build-base-carry/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} "$@"; }
+  for round in 1 2; do
+    for cfg in "3 0.004,0.003 0" "3 0.004,0.003 " "2 0.00125,0.000625 "; do set -- $cfg
+      list=${3-}; tag="${1}D"; [[ -n $list ]] && tag="${1}D walk"
+      [[ -n $base ]] && echo "$tag base   r$round: $(bl env ${list:+SPHFOAM_NEIGHBOUR_LIST=$list} $base -mode scaling -dim $1 -dx $2 -seconds 0.7 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+      for sx in 1 2; do
+        echo "$tag split$sx r$round: $(env ${list:+SPHFOAM_NEIGHBOUR_LIST=$list} SPHFOAM_CELL_SPLIT_X=$sx $B/applications/sphBenchmark -mode scaling -dim $1 -dx $2 -seconds 0.7 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+      done
+    done
+  done 2>&1 | tee "$OUTDIR/cellsplit.log"
+  echo "3D walk skin 0.04 split2: $(SPHFOAM_NEIGHBOUR_LIST=0 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -skin 0.04 -seconds 0.7 | grep -E '^ +[0-9]' | tr '\n' ' ')" | tee -a "$OUTDIR/cellsplit.log"
+  f='CudaNeighbours.*:CudaEngine.ParticlesPiledUp*:CudaStencil.ClippedRowsEqualTheFullStencil3D'
+  for tool in memcheck initcheck racecheck; do
+    timeout 200 compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$f" > "$OUTDIR/sanitizer-$tool-cellsplit.log" 2>&1
+    echo "$tool cellsplit rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-cellsplit.log" | tail -1); $(grep -cE 'OK \]' "$OUTDIR/sanitizer-$tool-cellsplit.log") ok"
+  done
 fi
 if has mdbcdiag; then
   log mdbcdiag

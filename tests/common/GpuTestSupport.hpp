@@ -2,7 +2,9 @@
 // What the GPU tests share: the skip (with its printed reason) where no CUDA device is usable, and a run of N
 // steps of a loaded case on a chosen engine.
 #include "CaseFixture.hpp"
+#include <cstdlib>
 #include <gtest/gtest.h>
+#include <optional>
 #include <string>
 
 #define SPH_REQUIRE_GPU()                                                                                    \
@@ -13,6 +15,27 @@
     } while (0)
 
 namespace sph::test {
+
+// Sets an environment variable for the lifetime of the object and then restores it (the engine reads it at
+// construction).
+class ScopedEnv {
+  public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name))
+            old_ = old;
+        ::setenv(name, value, 1);
+    }
+    ~ScopedEnv() {
+        if (old_)
+            ::setenv(name_, old_->c_str(), 1);
+        else
+            ::unsetenv(name_);
+    }
+
+  private:
+    const char* name_;
+    std::optional<std::string> old_;
+};
 
 template <int D> struct EngineRun {
     ParticleSet<D> ps;

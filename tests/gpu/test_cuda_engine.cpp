@@ -72,26 +72,8 @@ TEST(CudaEngine, AgreesWithCpuIn3D) {
 }
 
 #ifdef SPHFOAM_HAVE_CUDA
-// The cloud fills [0, 1)^D of a domain [0, domain]^D (a large domain: many cells, most of them empty).
-template <int D> void compareNeighbourSets(unsigned seed, std::size_t n, double domain = 1.0) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    ParticleSet<D> ps;
-    ps.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < D; ++k) {
-            ps.x[k][i] = u(rng);
-            ps.v[k][i] = 0;
-        }
-        // Some points on multiples of 0.125 (cell edges at R = 1): the clamped binning must keep them.
-        if (i % 7 == 0)
-            ps.x[0][i] = 0.125 * double(i % 8);
-        ps.rho[i] = 1000;
-        ps.e[i] = 0;
-        ps.m[i] = 1;
-        ps.kind[i] = ParticleKind::fluid;
-        ps.id[i] = std::int64_t(i);
-    }
+// Settings for clouds of points in [0, domain]^D: Wendland C2 with a reach of 0.1 m, cells of 0.125 / R m.
+template <int D> EngineSettings<D> cloudSettings(double domain) {
     EngineSettings<D> s;
     s.params.kernel = makeKernelParams<D, double>(KernelType::wendlandC2, 0.05);
     s.params.lj.r0 = 0.01;
@@ -99,6 +81,38 @@ template <int D> void compareNeighbourSets(unsigned seed, std::size_t n, double 
     s.verletSkin = 0.25; // reach + skin = 0.125
     s.meta.domainMin = {0, 0, 0};
     s.meta.domainMax = {domain, domain, domain};
+    return s;
+}
+
+// n fluid points at rest, uniformly in the box [0, extent) (extent per axis).
+template <int D> ParticleSet<D> cloud(unsigned seed, std::size_t n, const std::array<double, D>& extent) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    ParticleSet<D> ps;
+    ps.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < D; ++k) {
+            ps.x[k][i] = extent[k] * u(rng);
+            ps.v[k][i] = 0;
+        }
+        ps.rho[i] = 1000;
+        ps.e[i] = 0;
+        ps.m[i] = 1;
+        ps.kind[i] = ParticleKind::fluid;
+        ps.id[i] = std::int64_t(i);
+    }
+    return ps;
+}
+
+// The cloud fills [0, 1)^D of a domain [0, domain]^D (a large domain: many cells, most of them empty).
+template <int D> void compareNeighbourSets(unsigned seed, std::size_t n, double domain = 1.0) {
+    std::array<double, D> unit;
+    unit.fill(1.0);
+    ParticleSet<D> ps = cloud<D>(seed, n, unit);
+    // Some points on multiples of 0.125 (cell edges at R = 1): the clamped binning must keep them.
+    for (std::size_t i = 0; i < n; i += 7)
+        ps.x[0][i] = 0.125 * double(i % 8);
+    EngineSettings<D> s = cloudSettings<D>(domain);
     const double radius = 0.1;
     auto gpu = cudaNeighbourSets<D>(s, ps, radius);
     std::array<const double*, D> x;
@@ -138,11 +152,37 @@ TEST(CudaNeighbours, MatchBruteForce3D) {
     SPH_REQUIRE_GPU();
     compareNeighbourSets<3>(3, 8000);
 }
+// Cells not split along x (SPHFOAM_CELL_SPLIT_X=1, the layout before v20; the default splits them in two).
+TEST(CudaNeighbours, MatchBruteForceUnsplitCells) {
+    SPH_REQUIRE_GPU();
+    test::ScopedEnv split("SPHFOAM_CELL_SPLIT_X", "1");
+    compareNeighbourSets<2>(5, 20000);
+    compareNeighbourSets<3>(6, 8000);
+}
 // 5^3 m^3 in cells of 0.125/3 m: 1.7M cells, so the cell-table scan runs its carry over > 256 tiles
 // (CellSortKernels.cuh).
 TEST(CudaNeighbours, MatchBruteForceManyCells3D) {
     SPH_REQUIRE_GPU();
     compareNeighbourSets<3>(4, 8000, 5.0);
+}
+
+// More particles in one tile of the cell table than its 16-bit offsets hold (DeviceView.cuh) is a fault with
+// a clear message, never a wrong neighbour search: 70,000 points in one cell (the count's own overflow,
+// caught in kSortAssign) and spread over a few cells of one tile (the tile total, caught in the scan).
+TEST(CudaEngine, ParticlesPiledUpInOneCellTileAreAClearFault) {
+    SPH_REQUIRE_GPU();
+    const EngineSettings<3> s = cloudSettings<3>(1.0);
+    for (const std::array<double, 3>& extent :
+         {std::array<double, 3>{0.01, 0.01, 0.01}, std::array<double, 3>{0.1, 0.03, 0.03}}) {
+        SCOPED_TRACE("cloud of " + std::to_string(extent[0]) + " m along x");
+        std::string log;
+        auto engine = makeEngine<3>(EngineChoice::cuda, s, log);
+        engine->setState(cloud<3>(7, 70000, extent), TimeState{});
+        const AdvanceResult r = engine->advance(1e9, 1);
+        EXPECT_TRUE(r.fault);
+        EXPECT_NE(r.faultMessage.find("piled up"), std::string::npos) << r.faultMessage;
+        EXPECT_EQ(r.steps, 0);
+    }
 }
 #endif
 

@@ -1,8 +1,8 @@
 // The clipped cell traversal of the CUDA engine (CellTraversal.cuh, bench/NOTES.md v8): visiting only the
 // stencil rows within reach, each clipped to the chord, leaves out candidates whose pair terms are exactly
 // zero, so N steps with it equal N steps over the full stencil (SPHFOAM_FULL_STENCIL=1) bit for bit, in 2D
-// and 3D, at every cells-per-reach setting. Each test skips, with the reason printed, where no CUDA device is
-// usable.
+// and 3D, at every cells-per-reach setting, with the cells split in two along x (the default, v20) or not.
+// Each test skips, with the reason printed, where no CUDA device is usable.
 #include "../common/GpuTestSupport.hpp"
 #include <cstdlib>
 #include <gtest/gtest.h>
@@ -13,26 +13,7 @@ using namespace sph;
 
 namespace {
 
-// Sets an environment variable for the lifetime of the object and then restores it (the engine reads it at
-// construction).
-class ScopedEnv {
-  public:
-    ScopedEnv(const char* name, const char* value) : name_(name) {
-        if (const char* old = std::getenv(name))
-            old_ = old;
-        ::setenv(name, value, 1);
-    }
-    ~ScopedEnv() {
-        if (old_)
-            ::setenv(name_, old_->c_str(), 1);
-        else
-            ::unsetenv(name_);
-    }
-
-  private:
-    const char* name_;
-    std::optional<std::string> old_;
-};
+using test::ScopedEnv;
 
 // tpp "0": the engine's own choice of lanes per particle (the small cases here get groups of lanes);
 // "1": the one-thread force kernel of large cases.
@@ -67,21 +48,25 @@ template <int D> void expectIdentical(const test::EngineRun<D>& a, const test::E
 TEST(CudaStencil, ClippedRowsEqualTheFullStencil2D) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<2>(test::sourceDir() / "cases/damBreakObstacle");
-    for (const char* R : {"1", "2", "3"})
-        for (const char* tpp : {"0", "1"}) {
-            SCOPED_TRACE(std::string("cells per reach ") + R + ", lanes per particle " + tpp);
-            expectIdentical(run<2>(c, 300, false, R, tpp), run<2>(c, 300, true, R, tpp));
-        }
+    for (const char* split : {"1", "2"})
+        for (const char* R : {"1", "2", "3"})
+            for (const char* tpp : {"0", "1"}) {
+                ScopedEnv x("SPHFOAM_CELL_SPLIT_X", split);
+                SCOPED_TRACE(std::string("cells per reach ") + R + ", split " + split + ", lanes " + tpp);
+                expectIdentical(run<2>(c, 300, false, R, tpp), run<2>(c, 300, true, R, tpp));
+            }
 }
 
 TEST(CudaStencil, ClippedRowsEqualTheFullStencil3D) {
     SPH_REQUIRE_GPU();
     auto c = test::loadCase<3>(test::sourceDir() / "tests/data/damBreak3DSmall");
-    for (const char* R : {"2", "3"})
-        for (const char* tpp : {"0", "1"}) {
-            SCOPED_TRACE(std::string("cells per reach ") + R + ", lanes per particle " + tpp);
-            expectIdentical(run<3>(c, 150, false, R, tpp), run<3>(c, 150, true, R, tpp));
-        }
+    for (const char* split : {"1", "2"})
+        for (const char* R : {"2", "3"})
+            for (const char* tpp : {"0", "1"}) {
+                ScopedEnv x("SPHFOAM_CELL_SPLIT_X", split);
+                SCOPED_TRACE(std::string("cells per reach ") + R + ", split " + split + ", lanes " + tpp);
+                expectIdentical(run<3>(c, 150, false, R, tpp), run<3>(c, 150, true, R, tpp));
+            }
 }
 
 // mDBC: the ghost nodes' fluid neighbours are found by the same traversal (CudaMdbc.cu).

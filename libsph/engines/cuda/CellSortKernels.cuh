@@ -19,26 +19,41 @@ __device__ __forceinline__ bool sortSkipped(const Control* c) {
     return !c->needSort || c->done || c->fault;
 }
 
-// The cell table is one array of numCells + 1 entries, counted, scanned and published in place: kSortClear
-// zeroes it, kSortAssign counts each cell's particles into it, the three scan kernels turn the counts into
-// the cells' first entries (the last entry becomes n). Every kernel returns at once when no sort is due, so
-// the table of the last sort stays valid between sorts; CUB's device scan cannot be skipped that way inside a
-// captured graph, which is why the scan is written here (with CUB's block primitives). One table instead of
-// separate count, scan and published arrays saves 8 B per cell (bench/NOTES.md v8).
-constexpr int kScanThreads = 256, kScanItems = 16;
-constexpr int kScanTile = kScanThreads * kScanItems; // entries per block
+// The cell table (DeviceView.cuh: 16-bit offsets within tiles of kCellTile cells, a 32-bit start per tile) is
+// counted, scanned and published in place: kSortClear zeroes it, kSortAssign counts each cell's particles
+// into it, kScanTilesInPlace turns each tile's counts into offsets from the tile's first entry and
+// kScanTileSums the tile totals into the tiles' first entries (the last entry, numCells, becomes n). Every
+// kernel returns at once when no sort is due, so the table of the last sort stays valid between sorts; CUB's
+// device scan cannot be skipped that way inside a captured graph, which is why the scan is written here (with
+// CUB's block primitives). One table instead of separate count, scan and published arrays saves 8 B per cell
+// (bench/NOTES.md v8), the 16-bit offsets another 2 B (v20).
+constexpr int kScanThreads = 256, kScanItems = kCellTile / kScanThreads;
+constexpr int kScanTile = kScanThreads * kScanItems; // entries per block: one tile of the cell table
+static_assert(kScanTile == kCellTile, "one scan block per cell tile");
 inline int scanTiles(long long count) {
     return int((count + kScanTile - 1) / kScanTile);
 }
 
-static __global__ void kSortClear(const Control* ctrl, std::uint32_t* table, int count) {
+// Flags the table's overflow (kFaultCellOverflow) once; the sort's later kernels then return (sortSkipped).
+__device__ __forceinline__ void flagCellOverflow(Control* ctrl, unsigned count) {
+    if (atomicCAS(&ctrl->fault, 0, kFaultCellOverflow) == 0) {
+        ctrl->faultSlot = -1;
+        ctrl->faultValue = float(count);
+    }
+}
+
+// words: the 16-bit table as 32-bit words
+static __global__ void kSortClear(const Control* ctrl, std::uint32_t* words, long long count) {
     if (sortSkipped(ctrl))
         return;
     for (long long i = blockIdx.x * (long long)blockDim.x + threadIdx.x; i < count;
          i += (long long)gridDim.x * blockDim.x)
-        table[i] = 0;
+        words[i] = 0;
 }
 
+// Each particle's cell, and its rank among the cell's particles, counted in the 16-bit half of a 32-bit word
+// (little-endian: entry c is the low half of word c / 2 when c is even). A rank of 65535 would carry into the
+// neighbouring cell's count: flagged instead.
 template <int D> __global__ void kSortAssign(DeviceView<D> v, std::uint32_t* cellOf, std::uint32_t* rank) {
     if (sortSkipped(v.ctrl))
         return;
@@ -47,12 +62,18 @@ template <int D> __global__ void kSortAssign(DeviceView<D> v, std::uint32_t* cel
         return;
     std::uint32_t c = std::uint32_t(v.grid.cellOf(xyz<D>(v.A[i])));
     cellOf[i] = c;
-    rank[i] = atomicAdd(&v.cellStart[c], 1u);
+    const unsigned shift = (c & 1u) * 16u;
+    const unsigned old = atomicAdd(reinterpret_cast<unsigned*>(v.cellOffset) + (c >> 1), 1u << shift);
+    const unsigned r = (old >> shift) & 0xffffu;
+    rank[i] = r;
+    if (r == 0xffffu)
+        flagCellOverflow(v.ctrl, r + 1u);
 }
 
-// Exclusive scan of each tile of kScanTile entries, in place; the tile's total to tileSum[tile].
+// Exclusive scan of each tile's counts, in place (offsets from the tile's first entry); the tile's total to
+// tileSum[tile], flagged when it does not fit 16 bits (the offsets of the tile's later cells would wrap).
 static __global__ void __launch_bounds__(kScanThreads)
-    kScanTilesInPlace(const Control* ctrl, std::uint32_t* data, int count, std::uint32_t* tileSum) {
+    kScanTilesInPlace(Control* ctrl, std::uint16_t* data, long long count, std::uint32_t* tileSum) {
     if (sortSkipped(ctrl))
         return;
     using Load = cub::BlockLoad<std::uint32_t, kScanThreads, kScanItems, cub::BLOCK_LOAD_WARP_TRANSPOSE>;
@@ -71,12 +92,18 @@ static __global__ void __launch_bounds__(kScanThreads)
     std::uint32_t total = 0;
     Scan(tmp.scan).ExclusiveSum(items, items, total);
     __syncthreads();
+    if (total > 0xffffu) {
+        if (threadIdx.x == 0)
+            flagCellOverflow(ctrl, total);
+        return; // uniform: every thread sees the block's total
+    }
     Store(tmp.store).Store(data + base, items, valid);
     if (threadIdx.x == 0)
         tileSum[blockIdx.x] = total;
 }
 
-// Exclusive scan of the tile totals by one block, kScanThreads totals a pass with a running carry.
+// Exclusive scan of the tile totals by one block, kScanThreads totals a pass with a running carry: each
+// tile's first entry.
 static __global__ void __launch_bounds__(kScanThreads)
     kScanTileSums(const Control* ctrl, std::uint32_t* tileSum, int tiles) {
     if (sortSkipped(ctrl))
@@ -95,18 +122,6 @@ static __global__ void __launch_bounds__(kScanThreads)
     }
 }
 
-// Adds each tile's offset: the table now holds each cell's first entry.
-static __global__ void __launch_bounds__(kScanThreads)
-    kAddTileOffsets(const Control* ctrl, std::uint32_t* data, int count, const std::uint32_t* tileSum) {
-    if (sortSkipped(ctrl))
-        return;
-    const std::uint32_t offset = tileSum[blockIdx.x];
-    const long long base = (long long)blockIdx.x * kScanTile;
-    for (int k = threadIdx.x; k < kScanTile; k += kScanThreads)
-        if (base + k < count)
-            data[base + k] += offset;
-}
-
 // Places each particle at its cell's first entry plus its rank.
 template <int D>
 __global__ void kSortScatter(DeviceView<D> v, const std::uint32_t* cellOf, const std::uint32_t* rank,
@@ -115,7 +130,7 @@ __global__ void kSortScatter(DeviceView<D> v, const std::uint32_t* cellOf, const
         return;
     int i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i < v.n)
-        perm[v.cellStart[cellOf[i]] + rank[i]] = std::uint32_t(i);
+        perm[cellBegin(v.cellTileStart, v.cellOffset, int(cellOf[i])) + rank[i]] = std::uint32_t(i);
 }
 
 // Insertion sort of each cell's entries by slot: cells hold a few tens of particles. The key keeps the halo
@@ -126,7 +141,8 @@ template <int D> __global__ void kSortWithinCells(DeviceView<D> v, std::uint32_t
     int c = blockIdx.x * blockDim.x + threadIdx.x;
     if (c >= numCells)
         return;
-    std::uint32_t b = v.cellStart[c], e = v.cellStart[c + 1];
+    const std::uint32_t b = cellBegin(v.cellTileStart, v.cellOffset, c),
+                        e = cellBegin(v.cellTileStart, v.cellOffset, c + 1);
     for (std::uint32_t k = b + 1; k < e; ++k) {
         std::uint32_t p = perm[k], key = v.slot[p] & ~kBoundaryBit;
         std::uint32_t m = k;

@@ -44,24 +44,33 @@ __device__ __forceinline__ float rowGap(const CellGrid<D, float>& g, float cell,
     return fmaxf(0.f, fmaxf(lo - x, x - hi) - clipPad<D>(g, k, x, rho));
 }
 
-// Visits the cell rows around x that can hold a neighbour, R = cells per interaction reach (1 to 3). Cells
-// are numbered x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays.
-// Pairs within the reach now had sort-time positions within rho = R x cell (reach plus the skin, the cell
-// rule of CudaEngine.cu) of x. So of the (2R+1)^D cells only the rows that come within rho of x are visited
-// (in 3D the (y, z) corners of the stencil drop out), each clipped along x to the cells within the chord
-// sqrt(rho^2 - gap^2): at R = 3 in 3D that leaves ~55 % of the stencil's candidates (bench/NOTES.md v8). A
-// particle left out lies beyond rho, so its pair term is exactly zero: sums are bit-identical to the full
-// stencil's. DeviceView::clipRows = 0 (SPHFOAM_FULL_STENCIL=1) visits the whole stencil, for the A/B test.
+// The first entry of cell c in the sorted arrays (c = numCells: n). The table is two-level
+// (CellSortKernels.cuh): a 16-bit offset per cell from the first entry of its tile of kCellTile cells, and a
+// 32-bit start per tile.
+__device__ __forceinline__ std::uint32_t cellBegin(const std::uint32_t* tileStart,
+                                                   const std::uint16_t* offset, int c) {
+    return __ldg(&tileStart[c >> kCellTileShift]) + __ldg(&offset[c]);
+}
+
+// Visits the cell rows around x that can hold a neighbour. Cells are rho / R wide along y and z and rho / Rx
+// along x (R = cellsPerReach, 1 to 3; Rx = R x splitX), rho = reach plus the skin (the cell rule of
+// CudaEngine.cu): pairs within the reach now had sort-time positions within rho of x. Cells are numbered
+// x-fastest, so the cells of a row are one contiguous range [begin, end) of the sorted arrays. Of the stencil
+// only the rows that come within rho of x are visited (in 3D the (y, z) corners drop out), each clipped along
+// x to the cells within the chord sqrt(rho^2 - gap^2): at R = 3 in 3D that leaves ~55 % of the stencil's
+// candidates (bench/NOTES.md v8), and splitting the cells in two along x (Rx = 6) a further ~10 % fewer
+// (v20). A particle left out lies beyond rho, so its pair term is exactly zero: sums are bit-identical to the
+// full stencil's. DeviceView::clipRows = 0 (SPHFOAM_FULL_STENCIL=1) visits the whole stencil, for the A/B
+// test.
 template <int D, class F>
 __device__ __forceinline__ void forEachCellRow(const DeviceView<D>& v, const Vec<D, float>& x, F&& f) {
     const CellGrid<D, float>& g = v.grid;
-    const int R = v.cellsPerReach;
-    const std::uint32_t* cellStart = v.cellStart;
+    const int R = v.cellsPerReach, Rx = R * v.splitX;
     int c[D];
     for (int k = 0; k < D; ++k)
         c[k] = g.coord(x[k], k);
     const float cell = 1.f / g.invCell, rho = float(R) * cell, rho2 = rho * rho;
-    const int x0 = max(c[0] - R, 0), x1 = min(c[0] + R, g.dims[0] - 1);
+    const int x0 = max(c[0] - Rx, 0), x1 = min(c[0] + Rx, g.dims[0] - 1);
     const int y0 = max(c[1] - R, 0), y1 = min(c[1] + R, g.dims[1] - 1);
     int z0 = 0, z1 = 0;
     if constexpr (D == 3) {
@@ -83,7 +92,8 @@ __device__ __forceinline__ void forEachCellRow(const DeviceView<D>& v, const Vec
             const int xa = v.clipRows ? max(g.coord(x[0] - w, 0), x0) : x0;
             const int xb = v.clipRows ? min(g.coord(x[0] + w, 0), x1) : x1;
             const int row = (z * g.dims[1] + y) * g.dims[0];
-            f(cellStart[row + xa], cellStart[row + xb + 1]);
+            f(cellBegin(v.cellTileStart, v.cellOffset, row + xa),
+              cellBegin(v.cellTileStart, v.cellOffset, row + xb + 1));
         }
     }
 }

@@ -18,12 +18,13 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     auto* tmp1 = perm + n;
     auto* tmp4 = (float4*)(scratch + 16 * std::size_t(n));
     const int tiles = scanTiles((long long)C + 1);
-    kSortClear<<<std::min(rankBlocks((long long)C + 1), 4096), kRankBlock, 0, stream_>>>(v_.ctrl,
-                                                                                         v_.cellStart, C + 1);
+    const long long words = cellTableWords();
+    kSortClear<<<std::min(rankBlocks(words), 4096), kRankBlock, 0, stream_>>>(
+        v_.ctrl, reinterpret_cast<std::uint32_t*>(v_.cellOffset), words);
     kSortAssign<D><<<rankBlocks(n), kRankBlock, 0, stream_>>>(v_, cellOf, rank);
-    kScanTilesInPlace<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
-    kScanTileSums<<<1, kScanThreads, 0, stream_>>>(v_.ctrl, v_.scanTileSum, tiles);
-    kAddTileOffsets<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellStart, C + 1, v_.scanTileSum);
+    kScanTilesInPlace<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellOffset, (long long)C + 1,
+                                                           v_.cellTileStart);
+    kScanTileSums<<<1, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellTileStart, tiles);
     kSortScatter<D><<<rankBlocks(n), kRankBlock, 0, stream_>>>(v_, cellOf, rank, perm);
     kSortWithinCells<D><<<rankBlocks(C), kRankBlock, 0, stream_>>>(v_, perm, C);
     auto permute4 = [&](float4* a, float4* also) {

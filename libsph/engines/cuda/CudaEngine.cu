@@ -54,15 +54,21 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     // Cells (reach + skin) / R wide with a stencil of R cells each way: pairs within reach now were within
     // reach + skin at the last sort. R = 3: fewer candidates per particle than R = 2 (-13 % in 2D, -19 % in
     // 3D; measured +20 % and +10 % in speed, bench/NOTES.md v6), affordable since the cell table is one array
-    // (4 B per cell, v8). SPHFOAM_CELLS_PER_REACH=1 or 2 selects larger cells (less cell-table memory).
+    // (v8). SPHFOAM_CELLS_PER_REACH=1 or 2 selects larger cells (less cell-table memory). Split in two along
+    // x (v20, SPHFOAM_CELL_SPLIT_X=1 or 2), the rows are clipped to the reach at half-cell steps: ~10 % fewer
+    // candidates in 3D, for twice the cells at 2 B each (DeviceView.cuh).
     v_.cellsPerReach = 3;
     if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH"))
         v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
+    v_.splitX = 2;
+    if (const char* env = std::getenv("SPHFOAM_CELL_SPLIT_X"))
+        v_.splitX = std::clamp(std::atoi(env), 1, 2);
     // SPHFOAM_FULL_STENCIL=1: every cell of the stencil, for the A/B test of the row clipping (same sums).
     const char* full = std::getenv("SPHFOAM_FULL_STENCIL");
     v_.clipRows = full && std::atoi(full) == 1 ? 0 : 1;
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
-                                     (reach + skin) / v_.cellsPerReach * (1 + 1e-5)); // float-rounding margin
+                                     (reach + skin) / v_.cellsPerReach * (1 + 1e-5), // float-rounding margin
+                                     1ll << 28, v_.splitX);
     numCells_ = int(v_.grid.numCells());
     v_.step = {s.adjustTimeStep ? 1 : 0,
                float(s.maxCo),
@@ -126,9 +132,10 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     const std::size_t tiles = std::size_t(scanTiles((long long)C));
     // Per particle: A, B (32 B), e, slot (8 B), rates Ra|Rb (32 B, doubling as sort scratch), either the
     // start-of-step state A0, V0 (predictor-corrector) or the stored rates (leapfrog), and the positions' low
-    // parts (8 B in 2D, 16 B in 3D): 112 or 120 B, plus the cell table (4 B per cell).
+    // parts (8 B in 2D, 16 B in 3D): 112 or 120 B, plus the cell table (2 B per cell, 4 B per tile).
     const std::size_t loBytes = compensatedPositions(s_.compensatedPositions) ? sizeof(PosLo<D>) : 0;
-    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32 + loBytes) + C * 4 + tiles * 4 + sizeof(Control);
+    const std::size_t tableBytes = std::size_t(cellTableWords()) * 4;
+    std::size_t need = N * (16 + 16 + 4 + 4 + 32 + 32 + loBytes) + tableBytes + tiles * 4 + sizeof(Control);
     std::size_t freeB = 0, totalB = 0;
     SPH_CUDA(cudaMemGetInfo(&freeB, &totalB));
     if (need > freeB)
@@ -154,11 +161,11 @@ template <int D> void CudaEngine<D>::allocate(int n, int capacity) {
     // The cell sort permutes RaOld/RbOld before the first evaluation writes them (leapfrog); zeroing them
     // keeps that gather from reading uninitialised memory (compute-sanitizer initcheck).
     SPH_CUDA(cudaMemsetAsync(extra, 0, N * 32, stream_)); // stream_ does not wait for the legacy stream
-    v_.cellStart = (std::uint32_t*)alloc(C * 4);
-    v_.scanTileSum = (std::uint32_t*)alloc(std::max<std::size_t>(tiles, 1) * 4);
+    v_.cellOffset = (std::uint16_t*)alloc(tableBytes);
+    v_.cellTileStart = (std::uint32_t*)alloc(std::max<std::size_t>(tiles, 1) * 4);
     v_.ctrl = (Control*)alloc(sizeof(Control));
     outsideCount_ = (unsigned*)alloc(sizeof(unsigned));
-    SPH_CUDA(cudaMemsetAsync(v_.cellStart, 0, C * 4, stream_));
+    SPH_CUDA(cudaMemsetAsync(v_.cellOffset, 0, tableBytes, stream_));
     SPH_CUDA(cudaMallocHost(&pinA_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinB_, N * 16));
     SPH_CUDA(cudaMallocHost(&pinE_, N * 4));
@@ -176,7 +183,7 @@ template <int D> void CudaEngine<D>::reuseAllocation(int n) {
     n_ = v_.n = n;
     float4* extra = v_.A0 ? v_.A0 : v_.RaOld;
     SPH_CUDA(cudaMemsetAsync(extra, 0, std::size_t(capacity_) * 32, stream_));
-    SPH_CUDA(cudaMemsetAsync(v_.cellStart, 0, (std::size_t(numCells_) + 1) * 4, stream_));
+    SPH_CUDA(cudaMemsetAsync(v_.cellOffset, 0, std::size_t(cellTableWords()) * 4, stream_));
 }
 
 template <int D> void CudaEngine<D>::setState(const ParticleSet<D>& ps, const TimeState& ts) {
@@ -396,7 +403,13 @@ template <int D> void CudaEngine<D>::faultResult(const Control& c, AdvanceResult
         const char* what = c.fault == kFaultNonFinite ? "non-finite value"
                            : c.fault == kFaultDensity ? "density out of band"
                                                       : "time step below the floor";
-        if (c.fault == kFaultDeltaT)
+        if (c.fault == kFaultCellOverflow)
+            res.faultMessage = fmt::format(
+                fmt::runtime(
+                    "{:.0f} particles in one tile of {} cells of the cell sort, more than its 16-bit "
+                    "table holds (65535): particles have piled up, which a stable run never does"),
+                c.faultValue, kCellTile);
+        else if (c.fault == kFaultDeltaT)
             res.faultMessage =
                 fmt::format(fmt::runtime("{}: {:.3g} s < {:.3g} s"), what, c.faultValue, s_.minDeltaT);
         else

@@ -64,6 +64,8 @@ template <int D> class CudaEngine final : public Engine<D> {
     void reuseAllocation(int n);
     void* deviceAlloc(std::size_t bytes); // device memory freed by release()
     void enqueueSort();
+    // the cell table's 16-bit entries (numCells + 1, rounded up to even) as 32-bit words
+    long long cellTableWords() const { return (static_cast<long long>(numCells_) + 2) / 2; }
     // The force kernel's neighbour list (CudaNeighbourList.cu): sized and allocated at setState, rebuilt by
     // every sort.
     void setupNeighbourList();

@@ -16,6 +16,14 @@ constexpr std::uint32_t kBoundaryBit = 0x80000000u;
 constexpr std::uint32_t kHaloBit = 0x40000000u;
 constexpr std::uint32_t kSlotIndexMask = ~(kBoundaryBit | kHaloBit);
 
+// The cell table is two-level (CellSortKernels.cuh): cells are grouped in tiles of kCellTile, each cell holds
+// the 16-bit offset of its first entry from its tile's first entry, and each tile its 32-bit first entry.
+// Half the bytes of one 32-bit start per cell, which pays for cells split in two along x (v20) within issue
+// 3's 128 B per particle. A tile holds at most 65535 particles (kFaultCellOverflow otherwise): 64 a cell on
+// average, where a fluid at rest puts ~1 to 2 (particles far denser than that have blown up).
+constexpr int kCellTileShift = 10;
+constexpr int kCellTile = 1 << kCellTileShift;
+
 // The neighbour list of the one-thread force kernel (CudaNeighbourList.cu): built at every cell sort, it
 // holds for each particle the entries within the sort's reach plus skin, in the cell traversal's order.
 // Entry k of particle i is at entries[k * stride + i], so a warp's 32 particles read 128 contiguous bytes per
@@ -47,10 +55,14 @@ template <int D> struct DeviceView {
     float4* V0;    // predictor-corrector and symplectic: v, e at the start of the step
     float4* ghost; // mDBC: the ghost node of each boundary particle in setState order (index slot without
                    // kBoundaryBit; CudaMdbc.cu); null for other boundary models
-    std::uint32_t* cellStart;   // numCells + 1 entries: each cell's first entry, then n (CellSortKernels.cuh)
-    std::uint32_t* scanTileSum; // the cell scan's per-tile totals
+    // numCells + 1 entries (the last: n), rounded up to an even count: each cell's first entry less its
+    // tile's
+    std::uint16_t* cellOffset;
+    std::uint32_t* cellTileStart; // each tile's first entry (cellBegin in CellTraversal.cuh)
     CellGrid<D, float> grid;
-    int cellsPerReach; // R: cells are (reach + skin) / R wide and the stencil is 2R + 1 cells per axis
+    int cellsPerReach; // R: cells are (reach + skin) / R wide along y, z and the stencil is 2R + 1 cells
+                       // there
+    int splitX;        // cells are split in splitX along x: the stencil is 2 R splitX + 1 cells along x
     int clipRows;      // 1: visit only the stencil rows within reach, clipped (CellTraversal.cuh)
     float massFluid, massBoundary;
     NeighbourListView list;

@@ -40,7 +40,15 @@ struct Control {
     unsigned dtMinBitsPrev; // the stability minimum that the early start consumed
 };
 
-enum FaultCode : int { kFaultNone = 0, kFaultNonFinite = 1, kFaultDensity = 2, kFaultDeltaT = 3 };
+// kFaultCellOverflow: more particles in one tile of the cell table than its 16-bit offsets hold
+// (DeviceView.cuh); faultValue is the count.
+enum FaultCode : int {
+    kFaultNone = 0,
+    kFaultNonFinite = 1,
+    kFaultDensity = 2,
+    kFaultDeltaT = 3,
+    kFaultCellOverflow = 4
+};
 
 struct StepSettings {
     int adjustTimeStep;
