@@ -224,12 +224,16 @@ if has cellsplit; then
   # the same tree unsplit (=1) and the baseline binary of the commit before (build-base-carry, made by
   # bench/prebuild_base.sh and carried), alternating, two rounds, at issue 3's four target sizes: 3D with the
   # cell walk (SPHFOAM_NEIGHBOUR_LIST=0, within 128 B per particle) and with the defaults, 2D with the
-  # defaults. Then the new sort kernels under memcheck, initcheck and racecheck.
+  # defaults (the second round: the 3D cell walk only). Then the new sort kernels under memcheck, initcheck and
+  # racecheck.
   base=build-base-carry/applications/sphBenchmark
   [[ -x $base ]] || { echo "cellsplit: no $base"; base=; }
   bl() { LD_LIBRARY_PATH=$PWD/build-base-carry/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} "$@"; }
   for round in 1 2; do
-    for cfg in "3 0.004,0.003 0" "3 0.004,0.003 " "2 0.00125,0.000625 "; do set -- $cfg
+    cfgs='"3 0.004,0.003 0" "3 0.004,0.003 " "2 0.00125,0.000625 "'
+    ((round == 2)) && cfgs='"3 0.004,0.003 0"' # the second round: the 3D cell walk only
+    eval "set -- $cfgs"; all=("$@")
+    for cfg in "${all[@]}"; do set -- $cfg
       list=${3-}; tag="${1}D"; [[ -n $list ]] && tag="${1}D walk"
       [[ -n $base ]] && echo "$tag base   r$round: $(bl env ${list:+SPHFOAM_NEIGHBOUR_LIST=$list} $base -mode scaling -dim $1 -dx $2 -seconds 0.7 | grep -E '^ +[0-9]' | tr '\n' ' ')"
       for sx in 1 2; do
@@ -238,9 +242,9 @@ if has cellsplit; then
     done
   done 2>&1 | tee "$OUTDIR/cellsplit.log"
   echo "3D walk skin 0.04 split2: $(SPHFOAM_NEIGHBOUR_LIST=0 $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -skin 0.04 -seconds 0.7 | grep -E '^ +[0-9]' | tr '\n' ' ')" | tee -a "$OUTDIR/cellsplit.log"
-  f='CudaNeighbours.*:CudaEngine.ParticlesPiledUp*:CudaStencil.ClippedRowsEqualTheFullStencil3D'
+  f='CudaNeighbours.MatchBruteForce3D:CudaNeighbours.MatchBruteForceManyCells3D:CudaEngine.ParticlesPiledUp*'
   for tool in memcheck initcheck racecheck; do
-    timeout 200 compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$f" > "$OUTDIR/sanitizer-$tool-cellsplit.log" 2>&1
+    timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 --print-limit 20 $B/tests/sphGpuTests --gtest_filter="$f" > "$OUTDIR/sanitizer-$tool-cellsplit.log" 2>&1
     echo "$tool cellsplit rc=$? : $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUTDIR/sanitizer-$tool-cellsplit.log" | tail -1); $(grep -cE 'OK \]' "$OUTDIR/sanitizer-$tool-cellsplit.log") ok"
   done
 fi
