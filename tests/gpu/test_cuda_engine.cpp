@@ -152,18 +152,22 @@ TEST(CudaNeighbours, MatchBruteForce3D) {
     SPH_REQUIRE_GPU();
     compareNeighbourSets<3>(3, 8000);
 }
-// Cells not split along x (SPHFOAM_CELL_SPLIT_X=1, the layout before v20; the default splits them in two).
-TEST(CudaNeighbours, MatchBruteForceUnsplitCells) {
+// The other cell layout of each dimension (v20): cells split in two along x in 2D, not split in 3D (the
+// defaults are the reverse).
+TEST(CudaNeighbours, MatchBruteForceOtherCellSplit) {
     SPH_REQUIRE_GPU();
+    {
+        test::ScopedEnv split("SPHFOAM_CELL_SPLIT_X", "2");
+        compareNeighbourSets<2>(5, 20000);
+    }
     test::ScopedEnv split("SPHFOAM_CELL_SPLIT_X", "1");
-    compareNeighbourSets<2>(5, 20000);
     compareNeighbourSets<3>(6, 8000);
 }
-// 5^3 m^3 in cells of 0.125/3 m: 1.7M cells, so the cell-table scan runs its carry over > 256 tiles
-// (CellSortKernels.cuh).
+// 7^3 m^3 in cells of 0.125/3 m (0.125/6 m along x): 9.5M cells in 9,300 tiles of 1024, so the scan of the
+// tile totals carries over more than one pass of 8192 (CellSortKernels.cuh).
 TEST(CudaNeighbours, MatchBruteForceManyCells3D) {
     SPH_REQUIRE_GPU();
-    compareNeighbourSets<3>(4, 8000, 5.0);
+    compareNeighbourSets<3>(4, 8000, 7.0);
 }
 
 // More particles in one tile of the cell table than its 16-bit offsets hold (DeviceView.cuh) is a fault with

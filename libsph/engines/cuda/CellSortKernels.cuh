@@ -102,22 +102,32 @@ static __global__ void __launch_bounds__(kScanThreads)
         tileSum[blockIdx.x] = total;
 }
 
-// Exclusive scan of the tile totals by one block, kScanThreads totals a pass with a running carry: each
-// tile's first entry.
-static __global__ void __launch_bounds__(kScanThreads)
+// Exclusive scan of the tile totals by one block, kSumThreads x kSumItems totals a pass with a running carry:
+// each tile's first entry. The 2^30 cells of the largest grid are 2^20 tiles, 128 passes.
+constexpr int kSumThreads = 1024, kSumItems = 8;
+static __global__ void __launch_bounds__(kSumThreads)
     kScanTileSums(const Control* ctrl, std::uint32_t* tileSum, int tiles) {
     if (sortSkipped(ctrl))
         return;
-    using Scan = cub::BlockScan<std::uint32_t, kScanThreads>;
+    using Scan = cub::BlockScan<std::uint32_t, kSumThreads>;
     __shared__ typename Scan::TempStorage tmp;
     std::uint32_t carry = 0;
-    for (int base = 0; base < tiles; base += kScanThreads) {
-        const int i = base + threadIdx.x;
-        std::uint32_t x = i < tiles ? tileSum[i] : 0u, total = 0;
-        Scan(tmp).ExclusiveSum(x, x, total);
-        __syncthreads();
-        if (i < tiles)
-            tileSum[i] = x + carry;
+    for (long long base = 0; base < tiles; base += kSumThreads * kSumItems) {
+        const long long first = base + (long long)threadIdx.x * kSumItems;
+        std::uint32_t items[kSumItems], sum = 0;
+        for (int k = 0; k < kSumItems; ++k) {
+            items[k] = first + k < tiles ? tileSum[first + k] : 0u;
+            sum += items[k];
+        }
+        std::uint32_t offset = 0, total = 0;
+        Scan(tmp).ExclusiveSum(sum, offset, total);
+        __syncthreads(); // tmp is reused by the next pass
+        std::uint32_t run = carry + offset;
+        for (int k = 0; k < kSumItems; ++k) {
+            if (first + k < tiles)
+                tileSum[first + k] = run;
+            run += items[k];
+        }
         carry += total;
     }
 }

@@ -24,7 +24,7 @@ template <int D> void CudaEngine<D>::enqueueSort() {
     kSortAssign<D><<<rankBlocks(n), kRankBlock, 0, stream_>>>(v_, cellOf, rank);
     kScanTilesInPlace<<<tiles, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellOffset, (long long)C + 1,
                                                            v_.cellTileStart);
-    kScanTileSums<<<1, kScanThreads, 0, stream_>>>(v_.ctrl, v_.cellTileStart, tiles);
+    kScanTileSums<<<1, kSumThreads, 0, stream_>>>(v_.ctrl, v_.cellTileStart, tiles);
     kSortScatter<D><<<rankBlocks(n), kRankBlock, 0, stream_>>>(v_, cellOf, rank, perm);
     kSortWithinCells<D><<<rankBlocks(C), kRankBlock, 0, stream_>>>(v_, perm, C);
     auto permute4 = [&](float4* a, float4* also) {

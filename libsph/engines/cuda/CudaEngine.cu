@@ -56,11 +56,13 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     // 3D; measured +20 % and +10 % in speed, bench/NOTES.md v6), affordable since the cell table is one array
     // (v8). SPHFOAM_CELLS_PER_REACH=1 or 2 selects larger cells (less cell-table memory). Split in two along
     // x (v20, SPHFOAM_CELL_SPLIT_X=1 or 2), the rows are clipped to the reach at half-cell steps: ~10 % fewer
-    // candidates in 3D, for twice the cells at 2 B each (DeviceView.cuh).
+    // candidates in 3D, for twice the cells at 2 B each (DeviceView.cuh). Default: split in 3D, measured
+    // +12.4 % and +12.8 % particle-steps/s there (H200, bench/NOTES.md v20); not in 2D, where it measured
+    // -1.9 % and -2.0 % and the unsplit 16-bit table saves 15 B per particle.
     v_.cellsPerReach = 3;
     if (const char* env = std::getenv("SPHFOAM_CELLS_PER_REACH"))
         v_.cellsPerReach = std::clamp(std::atoi(env), 1, 3);
-    v_.splitX = 2;
+    v_.splitX = D == 3 ? 2 : 1;
     if (const char* env = std::getenv("SPHFOAM_CELL_SPLIT_X"))
         v_.splitX = std::clamp(std::atoi(env), 1, 2);
     // SPHFOAM_FULL_STENCIL=1: every cell of the stencil, for the A/B test of the row clipping (same sums).
@@ -68,7 +70,7 @@ template <int D> CudaEngine<D>::CudaEngine(const EngineSettings<D>& s) : s_(s) {
     v_.clipRows = full && std::atoi(full) == 1 ? 0 : 1;
     v_.grid = makeCellGrid<D, float>(s.meta.domainMin.data(), s.meta.domainMax.data(),
                                      (reach + skin) / v_.cellsPerReach * (1 + 1e-5), // float-rounding margin
-                                     1ll << 28, v_.splitX);
+                                     kMaxCells, v_.splitX);
     numCells_ = int(v_.grid.numCells());
     v_.step = {s.adjustTimeStep ? 1 : 0,
                float(s.maxCo),

@@ -19,7 +19,7 @@
 //
 // Cost: 4 B per entry per particle (~1 KB per particle in 3D), allocated only where the card has room for it
 // beside the rest; otherwise every particle walks its cells, as without the list.
-// SPHFOAM_NEIGHBOUR_LIST=1 turns it on, 0 off (unset: on in 3D only); SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes
+// SPHFOAM_NEIGHBOUR_LIST=1 turns it on (unset or 0: off, since v20); SPHFOAM_NEIGHBOUR_LIST_CAPACITY=k fixes
 // the capacity (for the tests).
 #include "engines/cuda/CellSortKernels.cuh"
 #include "engines/cuda/CellTraversal.cuh"
@@ -74,14 +74,14 @@ template <int D> __global__ void kBuildNeighbourList(DeviceView<D> v, std::uint3
     countOut[i] = c;
 }
 
-// Unset: on in 3D, off in 2D, as measured on an H100 in session 10 (bench/NOTES.md v14): with the register
-// cap, +7.0 % (1.44M) and +11.1 % (3.30M) in 3D, but -2.6 % and -1.3 % in 2D, where ~22 neighbours per
-// particle leave little for the list to save and its reads cost more than the cell walk's. The list is built
-// only where the card has room (~1.1 KB a particle in 3D); a hit queue meant to remove the same divergence
-// without it was measured slower (bench/NOTES.md v19) and removed.
-bool listWanted(int dim) {
+// Unset: off. The list takes ~1.1 KB a particle in 3D, against issue 3's 128 B, and since v20 (cells split
+// along x, bench/NOTES.md) the cell walk meets the 3D targets within that: on an H200 the list ran only
+// +1.6 % (1.44M) and +6.6 % (3.30M) more particle-steps/s in 3D than the walk, and in 2D it was slower
+// (-2.6 % and -1.3 % on an H100, v14). SPHFOAM_NEIGHBOUR_LIST=1 builds it where the card has room. A hit
+// queue meant to remove the walk's divergence without it was measured slower (v19) and removed.
+bool listWanted(int) {
     const char* env = std::getenv("SPHFOAM_NEIGHBOUR_LIST");
-    return env ? std::atoi(env) == 1 : dim == 3;
+    return env && std::atoi(env) == 1;
 }
 } // namespace
 

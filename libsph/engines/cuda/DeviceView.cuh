@@ -23,6 +23,9 @@ constexpr std::uint32_t kSlotIndexMask = ~(kBoundaryBit | kHaloBit);
 // average, where a fluid at rest puts ~1 to 2 (particles far denser than that have blown up).
 constexpr int kCellTileShift = 10;
 constexpr int kCellTile = 1 << kCellTileShift;
+// At most 2^30 cells (a 2 GiB table; wider cells beyond): at 2^28, the cap until v20, the 62.6M-particle 3D
+// memory run had its cells widened (x 1.25 per axis) once split along x. Cell indices stay ints.
+constexpr long long kMaxCells = 1ll << 30;
 
 // The neighbour list of the one-thread force kernel (CudaNeighbourList.cu): built at every cell sort, it
 // holds for each particle the entries within the sort's reach plus skin, in the cell traversal's order.
