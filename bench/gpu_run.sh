@@ -196,15 +196,17 @@ if has variants; then
 fi
 if has targets; then
   log targets
-  # The four scaling targets of issue 3 at the defaults as committed (rounds 1 and 2: the fused leapfrog in 2D,
-  # the separate kernels in 3D, skin 0.05), with a round of compensated positions between them
-  # (SPHFOAM_COMPENSATED_POSITIONS=1: the cost of v16) and last a round with the other leapfrog layout in each
-  # dimension (SPHFOAM_FUSED_LEAPFROG=0 in 2D, =1 in 3D; bench/NOTES.md v18).
-  for round in 1 compensated 2 otherLayout; do
+  # The four scaling targets of issue 3 at the defaults as committed (rounds 1 and 2: in 2D the fused leapfrog
+  # and unsplit cells, in 3D the separate kernels, cells split along x and the cell walk, skin 0.05), then a
+  # round with the 3D neighbour list (SPHFOAM_NEIGHBOUR_LIST=1, ~1.1 KB per particle, off by default since v20).
+  # TARGET_ROUNDS="1 compensated 2 otherLayout" gives the rounds of session 19: compensated positions
+  # (SPHFOAM_COMPENSATED_POSITIONS=1, the cost of v16) and the other leapfrog layout of each dimension (v18).
+  for round in ${TARGET_ROUNDS:-1 2 list}; do
     c=0; [[ $round == compensated ]] && c=1
     f2=; f3=; [[ $round == otherLayout ]] && { f2=0; f3=1; }
-    echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f2 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
-    echo "3D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f3 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    nl=; [[ $round == list ]] && nl=1
+    [[ $round == list ]] || echo "2D round $round: $(SPHFOAM_FUSED_LEAPFROG=$f2 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 2 -dx 0.00125,0.000625 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
+    echo "3D round $round: $(SPHFOAM_NEIGHBOUR_LIST=$nl SPHFOAM_FUSED_LEAPFROG=$f3 SPHFOAM_COMPENSATED_POSITIONS=$c $B/applications/sphBenchmark -mode scaling -dim 3 -dx 0.004,0.003 -seconds 1.0 | grep -E '^ +[0-9]' | tr '\n' ' ')"
   done 2>&1 | tee "$OUTDIR/targets.log"
 fi
 if has walk3d; then

@@ -68,16 +68,24 @@ void printLargestDensityDifferences(const ParticleSet<D>& a, const ParticleSet<D
     std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
                       [&](std::size_t x, std::size_t y) { return drho(x) > drho(y); });
     double maxDvFluid = 0, maxDvBoundary = 0;
+    std::size_t worstBoundary = a.size();
     for (std::size_t i = 0; i < a.size(); ++i) {
         double dv2 = 0;
         for (int d = 0; d < D; ++d)
             dv2 += (a.v[d][i] - b.v[d][i]) * (a.v[d][i] - b.v[d][i]);
-        double& m = b.kind[i] == ParticleKind::fluid ? maxDvFluid : maxDvBoundary;
+        const bool fluid = b.kind[i] == ParticleKind::fluid;
+        double& m = fluid ? maxDvFluid : maxDvBoundary;
+        if (!fluid && std::sqrt(dv2) > m)
+            worstBoundary = i;
         m = std::max(m, std::sqrt(dv2));
     }
     std::cout << "  max |dv|: fluid " << maxDvFluid << " m/s, boundary " << maxDvBoundary << " m/s\n";
-    for (std::size_t r = 0; r < k; ++r) {
+    if (worstBoundary < a.size())
+        order.insert(order.begin() + std::ptrdiff_t(k), worstBoundary); // printed last, below
+    for (std::size_t r = 0; r < k + (worstBoundary < a.size() ? 1 : 0); ++r) {
         const std::size_t i = order[r];
+        if (r == k)
+            std::cout << "  the boundary particle whose velocity differs most:\n";
         std::cout << "  id " << b.id[i] << (b.kind[i] == ParticleKind::fluid ? " fluid" : " boundary")
                   << " at";
         for (int d = 0; d < D; ++d)
