@@ -76,7 +76,7 @@ template <int D> __global__ void kBuildNeighbourList(DeviceView<D> v, std::uint3
 
 // Unset: off. The list takes ~1.1 KB a particle in 3D, against issue 3's 128 B, and since v20 (cells split
 // along x, bench/NOTES.md) the cell walk meets the 3D targets within that: on an H200 the list ran only
-// +1.6 % (1.44M) and +6.6 % (3.30M) more particle-steps/s in 3D than the walk, and in 2D it was slower
+// +6.3 % (1.44M) and +6.6 % (3.30M) more particle-steps/s in 3D than the walk, and in 2D it was slower
 // (-2.6 % and -1.3 % on an H100, v14). SPHFOAM_NEIGHBOUR_LIST=1 builds it where the card has room. A hit
 // queue meant to remove the walk's divergence without it was measured slower (v19) and removed.
 bool listWanted(int) {
