@@ -79,13 +79,7 @@ void printLargestDensityDifferences(const ParticleSet<D>& a, const ParticleSet<D
             worstBoundary = i;
         m = std::max(m, std::sqrt(dv2));
     }
-    std::cout << "  max |dv|: fluid " << maxDvFluid << " m/s, boundary " << maxDvBoundary << " m/s\n";
-    if (worstBoundary < a.size())
-        order.insert(order.begin() + std::ptrdiff_t(k), worstBoundary); // printed last, below
-    for (std::size_t r = 0; r < k + (worstBoundary < a.size() ? 1 : 0); ++r) {
-        const std::size_t i = order[r];
-        if (r == k)
-            std::cout << "  the boundary particle whose velocity differs most:\n";
+    auto print = [&](std::size_t i) {
         std::cout << "  id " << b.id[i] << (b.kind[i] == ParticleKind::fluid ? " fluid" : " boundary")
                   << " at";
         for (int d = 0; d < D; ++d)
@@ -94,6 +88,13 @@ void printLargestDensityDifferences(const ParticleSet<D>& a, const ParticleSet<D
         for (int d = 0; d < D; ++d)
             std::cout << " " << a.v[d][i] << "/" << b.v[d][i];
         std::cout << "\n";
+    };
+    std::cout << "  max |dv|: fluid " << maxDvFluid << " m/s, boundary " << maxDvBoundary << " m/s\n";
+    for (std::size_t r = 0; r < k; ++r)
+        print(order[r]);
+    if (worstBoundary < a.size()) {
+        std::cout << "  the boundary particle whose velocity differs most:\n";
+        print(worstBoundary);
     }
 }
 

@@ -79,7 +79,7 @@ template <int D> __global__ void kBuildNeighbourList(DeviceView<D> v, std::uint3
 // +6.3 % (1.44M) and +6.6 % (3.30M) more particle-steps/s in 3D than the walk, and in 2D it was slower
 // (-2.6 % and -1.3 % on an H100, v14). SPHFOAM_NEIGHBOUR_LIST=1 builds it where the card has room. A hit
 // queue meant to remove the walk's divergence without it was measured slower (v19) and removed.
-bool listWanted(int) {
+bool listWanted() {
     const char* env = std::getenv("SPHFOAM_NEIGHBOUR_LIST");
     return env && std::atoi(env) == 1;
 }
@@ -93,7 +93,7 @@ template <int D> void CudaEngine<D>::setupNeighbourList() {
     v_.list = NeighbourListView{};
     // No skin, no list: the list's radius would then be the reach itself, and a predictor-stage evaluation
     // could miss a pair that the cell walk (centred on the current position) still finds.
-    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || v_.step.skinHalf <= 0.f || !listWanted(D))
+    if (halo_ || threadsPerParticle_ != 1 || n_ == 0 || v_.step.skinHalf <= 0.f || !listWanted())
         return;
     enqueueSort();
     auto* count = reinterpret_cast<std::uint32_t*>(v_.Ra); // rates are dead until the first evaluation
