@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# One call on the GPU machine: validation runs of case variants, each a copy of a committed case with some
+# dictionary entries changed, to see which modelling choice moves a failing acceptance check (bench/NOTES.md,
+# "Validation sensitivity"). The variants are made here, in the machine's copy of the tree, never committed.
+# Usage: bash bench/gpu_sweep.sh SPEC...
+#   SPEC   <case>-<tag>[,<file>:<key>=<value>]...   a copy of cases/<case> named <case>-<tag>, e.g.
+#          damBreakWallPressure-c100,constant/transportProperties:c0=100
+#          <key> may be <parent>.<key> for a key one level down (system/sphSchemes:densityDiffusion.type=molteni2009);
+#          the entry must exist (a variant whose file does not change is skipped with a message), except
+#          +<key>=<value>, which appends a top-level entry (constant/transportProperties:+nu=1e-6);
+#          dx=<DX> in place of <file>:<key>=<value> runs the copy's ./setResolution DX first.
+#   SWEEP_TIMEOUT=S  stops one variant's Allrun after S seconds (default 400).
+# Results: $OUT/sweep/<name>/ (system/, constant/, log.*, postProcessing/) and $OUT/sweep/summary.tsv (every check
+# of every variant). Then here: validation/Allvalidate -collect <returned>/sweep -report /tmp/sweepReport (plots).
+set -u -o pipefail
+OUTDIR=${OUT:-$PWD/gpu-out}
+mkdir -p "$OUTDIR/sweep" "$OUTDIR/gpurun"
+log() { echo "=== $* ($(date +%T))"; }
+
+# The carried build (bench/prebuild_gpu.sh) or a build here; gpu_run.sh also checks the sm_90 machine code.
+OUT="$OUTDIR/gpurun" bash bench/gpu_run.sh build || { echo "build failed"; exit 1; }
+export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
+if [[ -f build-gpu/PREBUILT ]]; then
+    export SPHFOAM_SOURCE_DIR=$PWD LD_LIBRARY_PATH=$PWD/build-gpu/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+else
+    cmake --build build-gpu -j"$(nproc)" --target sphSeed sphFoam $(bash bench/utilityTargets.sh build-gpu) \
+        > "$OUTDIR/build-utilities.log" 2>&1 || tail -5 "$OUTDIR/build-utilities.log"
+fi
+
+# setEntry FILE KEY VALUE: the value of "KEY:" (or "PARENT:" then "  KEY:") replaced, its comment kept.
+setEntry() {
+    local file=$1 key=$2 value=$3 parent=""
+    [[ $key == *.* ]] && parent=${key%%.*} key=${key#*.}
+    awk -v parent="$parent" -v key="$key" -v value="$value" '
+        function replace(line, indent) {
+            c = index(line, "#"); comment = c ? "   " substr(line, c) : ""
+            return indent key ": " value comment
+        }
+        parent == "" && $0 ~ "^" key ":" { print replace($0, ""); next }
+        parent != "" && $0 ~ "^" parent ":" { inside = 1; print; next }
+        parent != "" && inside && $0 ~ "^[^ #]" { inside = 0 }
+        parent != "" && inside && $0 ~ "^  " key ":" { print replace($0, "  "); inside = 0; next }
+        { print }' "$file" > "$file.new" && mv "$file.new" "$file"
+}
+
+names=()
+for spec in "$@"; do
+    IFS=, read -r -a parts <<< "$spec"
+    name=${parts[0]} base=${parts[0]%-*}
+    [[ -f cases/$base/Allrun && ! -e cases/$name ]] || { echo "skipped $name: no cases/$base or $name exists"; continue; }
+    cp -a "cases/$base" "cases/$name"
+    ok=1
+    for op in "${parts[@]:1}"; do
+        if [[ $op == dx=* ]]; then
+            (cd "cases/$name" && ./setResolution "${op#dx=}" > /dev/null) || { echo "$name: setResolution failed"; ok=0; }
+            continue
+        fi
+        file=cases/$name/${op%%:*} kv=${op#*:}
+        [[ -f $file ]] || { echo "$name: no file ${op%%:*}"; ok=0; continue; }
+        cp "$file" "$file.orig"
+        if [[ $kv == +* ]]; then
+            kv=${kv#+}
+            echo "${kv%%=*}: ${kv#*=}   # added by bench/gpu_sweep.sh" >> "$file"
+        fi
+        setEntry "$file" "${kv%%=*}" "${kv#*=}"
+        if cmp -s "$file" "$file.orig"; then echo "$name: ${kv%%=*} not found in ${op%%:*}"; ok=0; fi
+        rm -f "$file.orig"
+    done
+    if ((ok)); then names+=("$name"); echo "variant $name: ${parts[*]:1}"; else rm -rf "cases/$name"; fi
+done
+((${#names[@]})) || { echo "no variants to run"; exit 1; }
+
+log "Allvalidate ${names[*]}"
+validation/Allvalidate -nobuild -light -engine cuda -timeout "${SWEEP_TIMEOUT:-400}" -work "$OUTDIR/sweep" \
+    -report "$OUTDIR/sweep" "${names[@]}" > "$OUTDIR/sweep/allvalidate.log" 2>&1
+echo "Allvalidate rc=$?"
+for n in "${names[@]}"; do
+    t=$OUTDIR/sweep/$n/postProcessing/validation/0/checks.tsv
+    steps=$(grep -m1 -o "Steps = [0-9]*" "$OUTDIR/sweep/$n/log.sphFoam" 2> /dev/null)
+    [[ -f $t ]] || { printf '%s\tNO CHECKS\t%s\n' "$n" "$steps"; continue; }
+    grep -v '^#' "$t" | awk -F'\t' -v n="$n" '{print n "\t" $3 "\t" $4 "\t" $1}'
+done | tee "$OUTDIR/sweep/summary.tsv"
+log done
+du -sh "$OUTDIR"
