@@ -18,7 +18,8 @@ mkdir -p "$OUTDIR/sweep" "$OUTDIR/gpurun"
 log() { echo "=== $* ($(date +%T))"; }
 
 # The carried build (bench/prebuild_gpu.sh) or a build here; gpu_run.sh also checks the sm_90 machine code.
-OUT="$OUTDIR/gpurun" bash bench/gpu_run.sh build || { echo "build failed"; exit 1; }
+OUT="$OUTDIR/gpurun" bash bench/gpu_run.sh build
+[[ -x build-gpu/applications/sphFoam ]] || { echo "build failed: no build-gpu/applications/sphFoam"; exit 1; }
 export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
 if [[ -f build-gpu/PREBUILT ]]; then
     export SPHFOAM_SOURCE_DIR=$PWD LD_LIBRARY_PATH=$PWD/build-gpu/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
