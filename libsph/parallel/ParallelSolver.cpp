@@ -163,18 +163,7 @@ template <int D> class ParallelTimeLoop {
         const EngineChoice choice = opt_.engine ? *opt_.engine : dicts_.control.engine;
         std::string why, device;
         bool gpu = false;
-        // mDBC runs on CPU ranks only for now: the CUDA ranks' mDBC (CudaMdbc.cu) has not yet passed its
-        // agreement test with the serial CUDA run on a GPU (ParallelCuda.MdbcMatchesSerialCuda)
-        const bool mdbc = settings_.params.boundary == BoundaryType::mdbc;
-        if (mdbc && choice == EngineChoice::cuda)
-            throw CollectiveError(
-                "boundaryForce type mdbc runs with -parallel on the CPU engine only (engine "
-                "cpu or auto), not yet on CUDA ranks");
-        if (mdbc && choice == EngineChoice::automatic)
-            note +=
-                "engine auto: boundaryForce type mdbc runs with -parallel on the CPU engine only; the CPU "
-                "engine on every rank\n";
-        if (choice != EngineChoice::cpu && !mdbc) {
+        if (choice != EngineChoice::cpu) {
             device = selectCudaDeviceForRank(comm_.localRank());
             gpu = cudaEngineAvailable(why);
         }
@@ -183,7 +172,7 @@ template <int D> class ParallelTimeLoop {
             if (choice == EngineChoice::cuda && !gpuEverywhere)
                 throw Error("engine cuda requested with -parallel but " +
                             (gpu ? std::string("another rank has no usable CUDA device") : why));
-            if (choice == EngineChoice::automatic && !gpuEverywhere && !mdbc)
+            if (choice == EngineChoice::automatic && !gpuEverywhere)
                 note += "engine auto: not every rank has a usable CUDA device (" +
                         (gpu ? std::string("another rank has none") : why) +
                         "); the CPU engine on every rank\n";

@@ -219,6 +219,13 @@ TEST(ParallelCuda, MdbcMatchesSerialCuda) {
     // How the difference grows: after 1 and 10 steps (printed, and held to the same bounds)
     for (long steps : {1L, 10L})
         expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, steps, "cuda mDBC 3D, early");
+    // No room for the halo at setState: every rank's first refresh after a migration grows its arrays, and
+    // the force kernel must write its rates into the grown ones. Until session 22 it wrote them through
+    // pointers taken before the refresh, into freed memory that the grown arrays (wall velocities among
+    // them) reused: the difference this test used to show (bench/NOTES.md).
+    setenv("SPHFOAM_HALO_ROOM", "0", 1);
+    expectDecomposedCudaMatchesSerialCuda<3>(dir, c.settings.integrator, b, 40, "cuda mDBC 3D, arrays grown");
+    unsetenv("SPHFOAM_HALO_ROOM");
     // A halo 0.3 m wider than the exchange needs: if this agrees where the committed width does not, the
     // CUDA ranks' mDBC needs fluid beyond the interaction radius plus the largest ghost offset.
     setenv("SPHFOAM_TEST_HALO_EXTRA", "0.3", 1);

@@ -87,7 +87,9 @@ template <int D> class CudaEngine final : public Engine<D> {
     void enqueueHaloValuesUp(const ParticleSet<D>& halo);
     // One rate evaluation of a rank (CudaHaloOverlap.cu): the halo refresh and the force kernel; with the
     // overlap, the interior entries' forces run on the device while the host exchanges the halo values.
-    void evaluateWithHalo(float4* a, float4* b, int reduceDt);
+    // storedRates: into leapfrog's stored rates (RaOld, RbOld), else into Ra, Rb. A buffer is named, not
+    // passed: the refresh may grow the arrays (ensureCapacity frees and reallocates every one of them).
+    void evaluateWithHalo(bool storedRates, int reduceDt);
     // After a full refresh: edge flags (hs_.edge) of the sorted entries, from the halo's slab-axis
     // coordinates.
     void enqueueEdgeMarks(const ParticleSet<D>& halo);

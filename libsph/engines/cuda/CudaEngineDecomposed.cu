@@ -78,10 +78,7 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
                               : first   ? halo_->anyRank(!c.ratesValid && nOwned_ > 0)
                                         : !c.ratesValid;
         if (evaluate) {
-            if (leapfrog)
-                evaluateWithHalo(v_.RaOld, v_.RbOld, 1);
-            else
-                evaluateWithHalo(v_.Ra, v_.Rb, 1);
+            evaluateWithHalo(leapfrog, 1); // leapfrog: into its stored rates
         }
         if (s_.adjustTimeStep) { // the smallest stable step of every rank's particles
             c = readControl();
@@ -102,7 +99,7 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
         else
             kPredictPC<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         SPH_CUDA_LAUNCH("predictor");
-        evaluateWithHalo(v_.Ra, v_.Rb, leapfrog ? 1 : 0); // leapfrog: its step limit serves the next step
+        evaluateWithHalo(false, leapfrog ? 1 : 0); // leapfrog: its step limit serves the next step
         if (leapfrog)
             kCorrectLeapfrog<D><<<rankBlocks(n_), kRankBlock, 0, stream_>>>(v_);
         else

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 
 namespace sph {
 namespace {
@@ -89,8 +90,13 @@ template <int D> void CudaEngine<D>::enqueueEdgeMarks(const ParticleSet<D>& halo
     SPH_CUDA_LAUNCH("halo overlap: edge marks");
 }
 
-template <int D> void CudaEngine<D>::evaluateWithHalo(float4* a, float4* b, int reduceDt) {
+template <int D> void CudaEngine<D>::evaluateWithHalo(bool storedRates, int reduceDt) {
     const bool valuesOnly = !fullRefreshDue_ && v_.step.skinHalf > 0; // refreshHalo's own test
+    // Taken after any refresh, never before: a full refresh may grow the arrays, and a rate pointer taken
+    // before it would point into freed memory, which the new arrays (B among them) may reuse. Until
+    // session 22 they were taken before, and the force kernel wrote rates into wall velocities of the grown
+    // arrays (the mDBC difference on CUDA ranks, bench/NOTES.md).
+    auto rates = [&] { return storedRates ? std::pair{v_.RaOld, v_.RbOld} : std::pair{v_.Ra, v_.Rb}; };
     if (!haloOverlap_ || !valuesOnly) {
         refreshHalo();
         // mDBC: the owned walls' densities, then to the halo copies (CudaEngineDecomposed.cu); on the
@@ -100,9 +106,11 @@ template <int D> void CudaEngine<D>::evaluateWithHalo(float4* a, float4* b, int 
             enqueueMdbc();
             refreshHaloValues();
         }
+        const auto [a, b] = rates();
         enqueueForce(a, b, reduceDt, 0);
         return;
     }
+    const auto [a, b] = rates(); // a values-only refresh keeps the arrays
     if (!candidatesDown_)
         SPH_CUDA(cudaEventCreateWithFlags(&candidatesDown_, cudaEventDisableTiming));
     enqueueHaloCandidatesDown();
@@ -118,7 +126,7 @@ template <int D> void CudaEngine<D>::evaluateWithHalo(float4* a, float4* b, int 
 
 template void CudaEngine<2>::enqueueEdgeMarks(const ParticleSet<2>&);
 template void CudaEngine<3>::enqueueEdgeMarks(const ParticleSet<3>&);
-template void CudaEngine<2>::evaluateWithHalo(float4*, float4*, int);
-template void CudaEngine<3>::evaluateWithHalo(float4*, float4*, int);
+template void CudaEngine<2>::evaluateWithHalo(bool, int);
+template void CudaEngine<3>::evaluateWithHalo(bool, int);
 
 } // namespace sph::cuda
