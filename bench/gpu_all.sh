@@ -22,17 +22,8 @@ log() { echo "=== $* ($(date +%T), $(left) s left)"; }
 # gpu_run.sh packs its own logs into gpu-logs.tgz; keep them under $OUT/gpurun.
 mkdir -p "$OUTDIR/gpurun"
 OUT="$OUTDIR/gpurun" timeout "$(left)" bash bench/gpu_run.sh ${FIRST_STAGES-build tests sanitize}
-export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
-if [[ -f build-gpu/PREBUILT ]]; then
-    # gpu_run.sh took the build tree carried from the CPU machine (bench/prebuild_gpu.sh): the utilities are in
-    # it, and its own copies of yaml-cpp 0.7 and the CUDA runtime must come first.
-    export SPHFOAM_SOURCE_DIR=$PWD LD_LIBRARY_PATH=$PWD/build-gpu/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-    log "utilities: carried ($(ls build-gpu/utilities 2> /dev/null | tr '\n' ' '))"
-else
-    targets="sphSeed sphFoam $(bash bench/utilityTargets.sh build-gpu)"
-    log build utilities
-    timeout "$(left)" cmake --build build-gpu -j"$(nproc)" --target $targets > "$OUTDIR/build-utilities.log" 2>&1 || tail -5 "$OUTDIR/build-utilities.log"
-fi
+[[ -f build-gpu/PREBUILT ]] && log "utilities: carried ($(ls build-gpu/utilities 2> /dev/null | tr '\n' ' '))" || log build utilities
+BUILD_TIMEOUT=$(left) source bench/carriedBuildEnv.sh "$OUTDIR/build-utilities.log"
 run_stage() { # name, command...
     local name=$1; shift
     local t=$(left)

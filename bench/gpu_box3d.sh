@@ -5,11 +5,12 @@
 #   - a grid of point probes (Shepard pressure) in the sensors' plane z = 0.471 m in front of the box face,
 #   - P4 read by wall sensors at other offsets from the face and other radii,
 #   - snapshots of a 1-dx slab through that plane (pressure and speed) at 0.44-0.54 s.
-# Usage: bash bench/gpu_box3d.sh   (after the build stage of gpu_run.sh or gpu_sweep.sh; needs SPHFOAM_BUILD_DIR
-#        and PATH set as they set them). Results: $OUT/box3d/ (postProcessing/, logs, dictionaries).
+# Usage: bash bench/gpu_box3d.sh   (from the repository root, after the build stage of gpu_run.sh;
+#        bench/carriedBuildEnv.sh sets the environment). Results: $OUT/box3d/ (postProcessing/, logs, dictionaries).
 set -u -o pipefail
+source bench/carriedBuildEnv.sh
 OUTDIR=${OUT:-$PWD/gpu-out}/box3d
-B=${SPHFOAM_BUILD_DIR:-$PWD/build-gpu}
+B=$SPHFOAM_BUILD_DIR
 export PATH=$B/applications:$B/utilities:$PATH
 d=/tmp/box3d
 rm -rf $d && cp -a cases/damBreak3D $d && cd $d || exit 1

@@ -6,11 +6,12 @@
 # MDBC_END=T sets endTime (default 0.8 s, t* = 3.2: the impact and the first peak). The committed 2 s take
 # ~68,000 steps, which two ranks sharing one GPU did not finish in 280 s (a host round trip per exchange).
 # MDBC_ENGINE=cpu checks this script on CPU ranks.
-# Usage: bash bench/gpu_mdbc_parallel.sh   (after gpu_run.sh's build stage; SPHFOAM_BUILD_DIR and
-#        LD_LIBRARY_PATH as gpu_sweep.sh sets them). Results: $OUT/mdbcParallel/<run>/ (logs, checks).
+# Usage: bash bench/gpu_mdbc_parallel.sh   (from the repository root, after the build stage of gpu_run.sh;
+#        bench/carriedBuildEnv.sh sets the environment). Results: $OUT/mdbcParallel/<run>/ (logs, checks).
 set -u -o pipefail
+source bench/carriedBuildEnv.sh
 OUTDIR=${OUT:-$PWD/gpu-out}/mdbcParallel
-B=${SPHFOAM_BUILD_DIR:-$PWD/build-gpu}
+B=$SPHFOAM_BUILD_DIR
 export PATH=$B/applications:$B/utilities:$PATH SPHFOAM_VALIDATION_DATA=$PWD/validation/data
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=4
 w=$(mktemp -d)

@@ -20,13 +20,7 @@ log() { echo "=== $* ($(date +%T))"; }
 # The carried build (bench/prebuild_gpu.sh) or a build here; gpu_run.sh also checks the sm_90 machine code.
 OUT="$OUTDIR/gpurun" bash bench/gpu_run.sh build
 [[ -x build-gpu/applications/sphFoam ]] || { echo "build failed: no build-gpu/applications/sphFoam"; exit 1; }
-export SPHFOAM_BUILD_DIR=$PWD/build-gpu SPHFOAM_SKIP_DEPENDENCY_CHECK=1 OMP_WAIT_POLICY=PASSIVE
-if [[ -f build-gpu/PREBUILT ]]; then
-    export SPHFOAM_SOURCE_DIR=$PWD LD_LIBRARY_PATH=$PWD/build-gpu/prebuilt-lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-else
-    cmake --build build-gpu -j"$(nproc)" --target sphSeed sphFoam $(bash bench/utilityTargets.sh build-gpu) \
-        > "$OUTDIR/build-utilities.log" 2>&1 || tail -5 "$OUTDIR/build-utilities.log"
-fi
+source bench/carriedBuildEnv.sh "$OUTDIR/build-utilities.log"
 
 # setEntry FILE KEY VALUE: the value of "KEY:" (or "PARENT:" then "  KEY:") replaced, its comment kept.
 setEntry() {
@@ -62,8 +56,9 @@ for spec in "$@"; do
         if [[ $kv == +* ]]; then
             kv=${kv#+}
             echo "${kv%%=*}: ${kv#*=}   # added by bench/gpu_sweep.sh" >> "$file"
+        else
+            setEntry "$file" "${kv%%=*}" "${kv#*=}"
         fi
-        setEntry "$file" "${kv%%=*}" "${kv#*=}"
         if cmp -s "$file" "$file.orig"; then echo "$name: ${kv%%=*} not found in ${op%%:*}"; ok=0; fi
         rm -f "$file.orig"
     done
