@@ -29,7 +29,7 @@ check "both members ran on the CPU engine, as -engine asked" \
     test "$(grep -l '^Engine *: cpu (requested cpu)' "$work"/run/damBreak2D-e*/log.sphFoam | wc -l)" -eq 2
 rows=$(awk -F'\t' '!/^#/ && $1 == "damBreak2D"' "$rep/ensembleStudy.tsv" 2> /dev/null | wc -l)
 check "the table has 2 members x 8 checks of damBreak2D (got $rows rows)" test "$rows" -eq 16
-check "the report names both members and their c0Factor" grep -q 'Members: e0 (c0Factor=400), e1 (c0Factor=400.0004)' "$rep/ensembleStudy.md"
+check "the report names both members, their c0Factor and engine" grep -q 'Members: e0 (c0Factor=400, engine cpu), e1 (c0Factor=400.0004, engine cpu)' "$rep/ensembleStudy.md"
 check "the mass check passed for both" grep -q '^| fluid mass drift.* | 2 of 2 |$' "$rep/ensembleStudy.md"
 
 # fakeCase: e0 and e1 read 10 and 14; e2 has no checks; fakeCaseX, otherCase and the variant fakeCase-c100 are
