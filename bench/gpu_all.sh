@@ -7,7 +7,11 @@
 #        KEEP2D=1: the 2D validation runs keep their VTK states (by default -light drops them).
 #        FIRST_STAGES="build tests" (default "build tests sanitize"): the gpu_run.sh stages run first ("none": none).
 #        CASES2D="" / CASES3D="" / RESOLUTIONS="": skip that group of validation runs.
-# Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution
+#        ENSEMBLES="damBreak3D:4 damBreakWallPressure:4" (default none): round-off ensembles after the validation
+#        runs (validation/ensembleStudy; each damBreak3D member about 2 min on an H200).
+# Then here: tar xzf all.tgz; validation/Allvalidate -collect <dir>/validation; validation/resolutionStudy -collect <dir>/resolution;
+#        for each ensemble, validation/ensembleStudy -collect <dir>/ensemble <case> (before Allvalidate -collect, so
+#        that the report's ensemble column shows it)
 set -u -o pipefail
 OUTDIR=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUTDIR"
@@ -82,6 +86,10 @@ light2d=-light
 [[ ${RESOLUTIONS-25 50 100} ]] && run_stage resolution validation/resolutionStudy -nobuild -light -engine cuda -work "$OUTDIR/resolution" -report "$OUTDIR/resolution" ${RESOLUTIONS-25 50 100}
 # shellcheck disable=SC2086
 [[ ${CASES3D-damBreak3D} ]] && run_stage damBreak3D validation/Allvalidate -nobuild -light -engine cuda -work "$OUTDIR/validation3d" -report "$OUTDIR/validation3d" ${CASES3D-damBreak3D}
+for e in ${ENSEMBLES:-}; do
+    run_stage "ensemble-${e%%:*}" validation/ensembleStudy -nobuild -light -engine cuda -work "$OUTDIR/ensemble" \
+        -report "$OUTDIR/ensemble" "${e%%:*}" "${e#*:}"
+done
 for s in $EXTRA; do
     run_stage "bench-$s" bash -c "OUT=$OUTDIR/bench-$s bash bench/gpu_run.sh $s"
 done
