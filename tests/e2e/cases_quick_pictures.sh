@@ -4,7 +4,8 @@
 # leaves a few pictures): postProcessing/snapshots/<time>/{pressure,speed}.png of the times of its
 # system/snapshotsDict (damBreak3D -quick: t = 0 only, its 30 steps write no later time), decoding as coloured
 # PNGs of the dictionary's width (tests/e2e/check_png.py). The committed snapshotsDicts must ask only for
-# times the full runs write (multiples of writeInterval up to endTime), so ./Allrun never fails on them.
+# times the full runs write (multiples of writeInterval up to endTime), so ./Allrun never fails on them, and
+# validate must copy them into postProcessing/validation/0 (t<T>_<field>.png), where the report finds them.
 # Where the snapshots utility was not built (no libpng) the picture checks are skipped with a message.
 # Usage: cases_quick_pictures.sh SOURCE_DIR BUILD_DIR   (ctest runs it; SPHFOAM_KEEP_E2E=1 keeps the work directory)
 set -uo pipefail
@@ -51,6 +52,14 @@ for c in hydrostaticTank damBreak3D; do
                 fail "$c: postProcessing/snapshots/$name/$f.png: $out"
             fi
         done
+    done
+    # validate copies them into postProcessing/validation/0 for the report (pressure; hydrostaticTank speed too)
+    copies="t0_pressure.png"
+    [[ $c == hydrostaticTank ]] && copies+=" t4_pressure.png t0_speed.png t4_speed.png"
+    for f in $copies; do
+        t=${f%%_*}
+        check "$c: validate copied snapshots/${t#t}/${f#*_} to validation/0/$f for the report" \
+            cmp -s "$d/postProcessing/validation/0/$f" "$d/postProcessing/snapshots/${t#t}/${f#*_}"
     done
 done
 echo "$failures failure(s)"
