@@ -15,8 +15,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_cases_quick_pictures.XXXXXX")
 # shellcheck source=lib/e2eCommon.sh
 source "$src/tests/e2e/lib/e2eCommon.sh"
 require_apps "$build/applications/sphSeed" "$build/applications/sphFoam" "$build/utilities/probes"
-export PATH=$build/applications:$build/utilities:$PATH OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} SPHFOAM_VALIDATION_DATA=$src/validation/data
+case_env
 pictures=1
 [[ -x $build/utilities/snapshots ]] || { pictures=0; echo "SKIP (pictures): $build/utilities/snapshots not built (no libpng)"; }
 

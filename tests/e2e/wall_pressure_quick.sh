@@ -17,8 +17,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/sphfoam_wall_pressure_quick.XXXXXX")
 # shellcheck source=lib/e2eCommon.sh
 source "$src/tests/e2e/lib/e2eCommon.sh"
 require_apps "$build/applications/sphSeed" "$build/applications/sphFoam" "$build/utilities/probes"
-export PATH=$build/applications:$build/utilities:$PATH OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} SPHFOAM_VALIDATION_DATA=$src/validation/data
+case_env
 
 d=$work/damBreakWallPressure
 cp -a "$src/cases/damBreakWallPressure" "$d"

@@ -28,3 +28,9 @@ pass() { echo "PASS: $*"; }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 # check "description" command...: runs the command; PASS when it succeeds, else FAIL (counted).
 check() { local what=$1; shift; if "$@"; then pass "$what"; else fail "$what"; fi; }
+# case_env: the environment a case's Allrun and validate need in a test (uses $src and $build): the build's
+# applications and utilities on PATH, 2 OpenMP threads unless set, passive waiting, the tree's reference data.
+case_env() {
+    export PATH=$build/applications:$build/utilities:$PATH OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
+    export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} SPHFOAM_VALIDATION_DATA=$src/validation/data
+}
