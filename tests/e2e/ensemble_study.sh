@@ -61,7 +61,7 @@ check "a second -add replaces the case's rows: mean 8 of 7 and 9, 2 of 2" \
 
 # -collect: members e2 and e10 (sorted as numbers), three identical readings (standard deviation exactly 0), a
 # stray directory that is no member; and -add of a member that -collect also found is not counted twice.
-for m in e2 e10 e1 e1.old; do
+for m in e2 e10 e1 e1.old extra-e3; do
     mkdir -p "$work/col/fakeCase-$m/postProcessing/validation/0"
     printf '# check\tbound\tmeasured\tresult\nP mean\tb\t4444.73 Pa (-16.6 %%)\tFAIL\n' \
         > "$work/col/fakeCase-$m/postProcessing/validation/0/checks.tsv"
