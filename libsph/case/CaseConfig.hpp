@@ -55,6 +55,9 @@ struct ControlDict {
     double minDeltaT = 1e-9;   // s, a time step below this is a fault (must not exceed deltaT)
     // -, stop when more of the initial fluid than this has left the domain
     double maxOutOfDomainFraction = 0.01;
+    // s of simulated time between the run-time probe samples (system/probesDict's probes evaluated by sphFoam
+    // at the first step end at or after each multiple, run/RunTimeProbes.hpp); 0: none
+    double probeInterval = 0;
 };
 
 enum class NeighbourSearch { cellList, allPairs };

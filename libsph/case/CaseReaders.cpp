@@ -70,7 +70,7 @@ ControlDict readControlDict(const fs::path& caseDir) {
     Dictionary d = Dictionary::load(caseDir / "system" / "controlDict");
     d.allowKeys({"engine", "startFrom", "endTime", "deltaT", "adjustTimeStep", "maxCo", "maxDeltaT",
                  "writeInterval", "writeFormat", "maxSteps", "rhoMinFactor", "rhoMaxFactor", "minDeltaT",
-                 "maxOutOfDomainFraction", "writeSteps"});
+                 "maxOutOfDomainFraction", "writeSteps", "probeInterval"});
     ControlDict c;
     c.engine = d.choice(
         "engine", c.engine,
@@ -95,6 +95,10 @@ ControlDict readControlDict(const fs::path& caseDir) {
                       "minDeltaT must not exceed deltaT (the first step would already be a fault)");
     c.maxOutOfDomainFraction =
         d.number("maxOutOfDomainFraction", c.maxOutOfDomainFraction, Range::closed(0, 1));
+    c.probeInterval = d.number("probeInterval", c.probeInterval, Range::nonNegative());
+    if (c.probeInterval > 0 && !fs::exists(caseDir / "system" / "probesDict"))
+        throw d.error("probeInterval", "samples the probes of system/probesDict during the run, but " +
+                                           (caseDir / "system" / "probesDict").string() + " does not exist");
     d.finish();
     return c;
 }

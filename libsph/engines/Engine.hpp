@@ -147,6 +147,9 @@ template <int D> class Engine {
     // Advances until the time reaches tTarget (the last step is shortened to land on it exactly) or maxSteps
     // steps were taken, whichever comes first.
     virtual AdvanceResult advance(double tTarget, long maxSteps) = 0;
+    // The time, step number and last step size now, without the state (the CUDA engine reads its step
+    // control, one small copy): the solver's run-time probes size the chunks that reach their sample times.
+    virtual TimeState timeState() = 0;
     virtual Diagnostics diagnostics() = 0;
     // Whether the integrator carries state from one step into the next beyond the particle set (leapfrog:
     // the rates of its last evaluation). A restart without it is close to, but not bit-identical with, an

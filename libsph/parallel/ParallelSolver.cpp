@@ -370,6 +370,10 @@ void runParallelSolver(const SolverOptions& opt, std::ostream& log) {
                 throw Error("case directory " + opt.caseDir.string() + " does not exist");
             const ControlDict cd =
                 readCaseDictionaries(opt.caseDir).control; // every dictionary, before any work
+            if (cd.probeInterval > 0) // the samples would need the ranks' particles gathered at every one
+                throw Error((opt.caseDir / "system" / "controlDict").string() +
+                            ": probeInterval: run-time probes are not available with -parallel yet; set "
+                            "probeInterval 0 and run the probes utility on the written times");
             start = findStart(opt.caseDir, cd.startFrom);
             dimension = readStateHeader(start.stateFile).dimension;
         });

@@ -23,8 +23,7 @@ UtilityArgs parseUtilityArgs(int argc, char** argv) {
     return a;
 }
 
-std::string probesTable(const std::vector<Point3>& positions, const std::vector<double>& times,
-                        const std::vector<std::vector<double>>& rows, const std::vector<std::string>& notes) {
+std::string probesTableHeader(const std::vector<Point3>& positions, const std::vector<std::string>& notes) {
     std::string out;
     auto it = std::back_inserter(out);
     for (const auto& n : notes)
@@ -35,12 +34,24 @@ std::string probesTable(const std::vector<Point3>& positions, const std::vector<
     for (std::size_t i = 0; i < positions.size(); ++i)
         fmt::format_to(it, " {:>15}", i);
     out += '\n';
-    for (std::size_t r = 0; r < times.size(); ++r) {
-        fmt::format_to(it, "{:>16.10g}", times[r]);
-        for (double v : rows[r])
-            fmt::format_to(it, " {:>15.8g}", v);
-        out += '\n';
-    }
+    return out;
+}
+
+std::string probesTableRow(double time, const std::vector<double>& values) {
+    std::string out;
+    auto it = std::back_inserter(out);
+    fmt::format_to(it, "{:>16.10g}", time);
+    for (double v : values)
+        fmt::format_to(it, " {:>15.8g}", v);
+    out += '\n';
+    return out;
+}
+
+std::string probesTable(const std::vector<Point3>& positions, const std::vector<double>& times,
+                        const std::vector<std::vector<double>>& rows, const std::vector<std::string>& notes) {
+    std::string out = probesTableHeader(positions, notes);
+    for (std::size_t r = 0; r < times.size(); ++r)
+        out += probesTableRow(times[r], rows[r]);
     return out;
 }
 

@@ -66,6 +66,10 @@ std::string probesTable(const std::vector<Point3>& positions, const std::vector<
                         const std::vector<std::vector<double>>& rows,
                         const std::vector<std::string>& notes = {});
 
+// The two parts of probesTable: the '#' lines, and one row (for files appended to during a run).
+std::string probesTableHeader(const std::vector<Point3>& positions, const std::vector<std::string>& notes);
+std::string probesTableRow(double time, const std::vector<double>& values);
+
 // Prints "--> sphFoam FATAL ERROR: <message>" to stderr (the one place errors reach the user).
 void printFatalError(const std::string& message);
 

@@ -9,6 +9,7 @@
 #include "run/CaseSetup.hpp"
 #include "run/FaultReport.hpp"
 #include "run/OutOfDomain.hpp"
+#include "run/RunTimeProbes.hpp"
 #include "run/SolverCommon.hpp"
 #include "run/StopSignal.hpp"
 #include <algorithm>
@@ -74,6 +75,8 @@ template <int D> class TimeLoop {
         countInitialFluid(ps);
         lastGood_ = ps; // the start state: on disk as the start time directory
         lastGoodTs_ = ts;
+        if (cd.probeInterval > 0) // system/probesDict read during the run (RunTimeProbes.hpp)
+            probes_ = std::make_unique<RunTimeProbes<D>>(opt_.caseDir, dicts_, settings_, meta_, ps, ts);
         auto loopStart = Clock::now();
         long stepsDone = 0;
         double simStart = ts.time;
@@ -91,12 +94,16 @@ template <int D> class TimeLoop {
             bool interrupted = false;
             const long toWriteStep = stepsToWriteStep(cd.writeSteps, ts.step); // a write at a listed step
             for (;;) {
-                const long chunk = std::min({stepsLeft, chunkSteps, toWriteStep - intervalSteps});
+                long chunk = std::min({stepsLeft, chunkSteps, toWriteStep - intervalSteps});
+                if (probes_) // no further than the next sample (the step itself is not shortened)
+                    chunk = std::min(chunk, probes_->stepsToNext(engine->timeState()));
                 auto c0 = Clock::now();
                 r = engine->advance(next, chunk);
                 const double chunkWall = seconds(c0);
                 stepsLeft -= r.steps;
                 intervalSteps += r.steps;
+                if (probes_ && !r.fault && r.steps > 0 && probes_->due(engine->timeState().time))
+                    probes_->sample(*engine);
                 if (r.fault || r.steps < chunk || stepsLeft <= 0 || intervalSteps >= toWriteStep)
                     break; // fault, landed on next, budget spent, or at a write step
                 // Fluid outside the domain between writes: counted (cheap), removed; too many: write, stop.
@@ -169,6 +176,10 @@ template <int D> class TimeLoop {
             }
         }
         finishPendingWrite();
+        if (probes_) {
+            probes_->finish();
+            fmt::print(log_, "{}\n", probes_->summary());
+        }
         double loopSeconds = seconds(loopStart);
         fmt::print(log_, "Steps = {}  particle-steps/s = {:.4g}  (setup {:.3f} s excluded)\n", stepsDone,
                    loopSeconds > 0 ? double(stepsDone) * double(ps.size()) / loopSeconds : 0.0, setupSeconds);
@@ -229,6 +240,13 @@ template <int D> class TimeLoop {
         } catch (const std::exception& e) {
             fmt::print(log_, "--> the write before the fault failed: {}\n", e.what());
         }
+        if (probes_) {
+            try {
+                probes_->finish(); // the samples up to the fault are on disk
+            } catch (const std::exception& e) {
+                fmt::print(log_, "--> a run-time probe sample before the fault failed: {}\n", e.what());
+            }
+        }
         reportFault<D>({opt_.caseDir, &settings_, &meta_, &lastGood_, lastGoodTs_, &bad, ts, r}, log_);
     }
 
@@ -279,6 +297,7 @@ template <int D> class TimeLoop {
     std::size_t initialFluid_ = 0;    // fluid particles of the seeded state
     std::size_t removedTotal_ = 0;    // fluid particles removed as out of domain, earlier runs included
     std::optional<VtkSeries> series_; // outlives pending_ (declared first, destroyed last)
+    std::unique_ptr<RunTimeProbes<D>> probes_; // controlDict probeInterval > 0
     struct PendingWrite {
         std::future<Diagnostics> done; // the write task: the diagnostics of the state it wrote
         TimeState ts;

@@ -92,11 +92,20 @@ spheric() { # spheric NAME TSHIFT HSCALE TMAX [VALIDATE OPTIONS]
             "$SPHFOAM_VALIDATION_DATA/spheric_test2_marin_pressure_impact_window.csv"
     } > "$d/postProcessing/probes/0/pWall"
     printf 'Particles  : 10850 fluid, 33142 boundary, 43992 total\nmass = 694.4  E = 1 J\n' > "$d/log.sphFoam"
+    if [[ -n ${RUNTIME:-} ]]; then # the fabricated records as run-time samples; dry gauges at the written times
+        mkdir -p "$d/postProcessing/runTimeProbes/0"
+        cp "$d/postProcessing/probes/0/"* "$d/postProcessing/runTimeProbes/0/"
+        awk '/^#/ {print; next} {print $1, 0, 0, 0, 0}' "$d/postProcessing/runTimeProbes/0/height" > "$d/postProcessing/probes/0/height"
+    fi
     "$d/validate" "${@:5}" > "$d/validate.out" 2>&1
 }
 spheric same3d 0 1 2.2
 expect "$work/same3d" $? 0 "^arrival time H1=PASS" "^arrival time H2=PASS" "^arrival time H3=PASS" \
     "^P1 mean=PASS" "^P4 mean=PASS" "^reservoir=PASS" "^fluid mass=PASS"
+# Run-time samples (postProcessing/runTimeProbes) are read in place of the written times' readings.
+RUNTIME=1 spheric runtime3d 0 1 2.2
+expect "$work/runtime3d" $? 0 "^arrival time H1=PASS" "^reservoir=PASS" "^P1 mean=PASS"
+grep -q "probes from run-time samples" "$work/runtime3d/validate.out" || fail "runtime3d: validate did not say it read the run-time samples"
 spheric late3d 0.05 1 2.2
 expect "$work/late3d" $? 1 "^arrival time H1=FAIL" "^arrival time H3=FAIL" "^P1 mean=PASS"
 spheric low3d 0 0.85 2.2

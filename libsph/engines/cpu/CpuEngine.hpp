@@ -14,6 +14,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
     void getState(ParticleSet<D>& ps, TimeState& ts) override;
     AdvanceResult advance(double tTarget, long maxSteps) override;
+    TimeState timeState() override { return ts_; }
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override;
     bool carriesStateBetweenSteps() const override { return s_.integrator == IntegratorType::leapfrog; }

@@ -41,6 +41,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     // (CudaStateCapture.cu).
     std::unique_ptr<StateCapture<D>> captureState() override;
     AdvanceResult advance(double tTarget, long maxSteps) override;
+    TimeState timeState() override; // CudaEngineReadBack.cu
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override { return n_ ? double(deviceBytes_) / double(n_) : 0.0; }
     // Carried state and the out-of-domain count: CudaEngineCarried.cu.
@@ -154,7 +155,9 @@ template <int D> class CudaEngine final : public Engine<D> {
     Control* hostCtrl_ = nullptr; // pinned
     ParticleSet<D> host_;         // the set given to setState: masses, kinds, ids and the output buffers
     std::shared_ptr<const ParticleSet<D>> captureTemplate_; // the same, shared with captures in flight
-    std::shared_ptr<CaptureBuffers> capture_;               // reused while no capture holds it
+    // buffer sets reused while no capture holds them (CudaStateCapture.cu)
+    std::vector<std::shared_ptr<CaptureBuffers>> capturePool_;
+    static constexpr std::size_t kCapturePool = 2;
     int captureFailedFor_ = -1; // the particle count for which the capture buffers did not fit
     float4 *pinA_ = nullptr, *pinB_ = nullptr;
     float* pinE_ = nullptr;

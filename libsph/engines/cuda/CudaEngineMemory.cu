@@ -27,7 +27,7 @@ template <int D> void CudaEngine<D>::release() {
     if (graph_)
         cudaGraphExecDestroy(graph_);
     graph_ = nullptr;
-    capture_.reset(); // a capture in flight keeps its own buffers
+    capturePool_.clear(); // a capture in flight keeps its own buffers
     for (void* p : allocations_)
         cudaFree(p);
     allocations_.clear();

@@ -5,6 +5,7 @@
 #include "engines/cuda/CudaCheck.hpp"
 #include "engines/cuda/CudaEngine.cuh"
 #include "engines/cuda/StateUnpack.cuh"
+#include <algorithm>
 #include <utility>
 
 namespace sph::cuda {
@@ -105,25 +106,40 @@ template <int D> class CudaStateCapture final : public StateCapture<D> {
 
 template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() {
     const std::size_t N = std::size_t(n_);
-    // A capture still held (not yet collected) keeps its buffers; this one gets new ones.
+    // A capture still held (not yet collected) keeps its buffers; this one takes a free set of the pool, or
+    // new ones. The pool keeps up to kCapturePool sets: the writer's capture and the run-time probes' one are
+    // in flight together, and allocating pinned memory per capture costs milliseconds.
     // Where the card has no room for the ~80 B per particle of the snapshot (device and pinned), the state is
     // downloaded now instead: slower output, the same result.
     // After one failure to allocate them (for this particle count) every later write downloads directly.
     if (captureFailedFor_ == n_)
         return Engine<D>::captureState();
     const std::size_t loBytes = v_.xlo ? sizeof(PosLo<D>) : 0;
-    if (!capture_ || capture_->n != N || capture_->loBytes != loBytes || capture_.use_count() > 1) {
-        capture_.reset();
+    capturePool_.erase(std::remove_if(capturePool_.begin(), capturePool_.end(),
+                                      [&](const std::shared_ptr<CaptureBuffers>& b) {
+                                          return b.use_count() == 1 && // free, and the wrong size
+                                                 (b->n != N || b->loBytes != loBytes);
+                                      }),
+                       capturePool_.end());
+    std::shared_ptr<CaptureBuffers> taken;
+    for (const auto& b : capturePool_)
+        if (b.use_count() == 1) {
+            taken = b;
+            break;
+        }
+    if (!taken) {
         try {
-            capture_ = std::make_shared<CaptureBuffers>(N, loBytes, hostStep_);
+            taken = std::make_shared<CaptureBuffers>(N, loBytes, hostStep_);
         } catch (const Error&) {
             (void)cudaGetLastError(); // an out-of-memory error is not sticky; clear it
             captureFailedFor_ = n_;
             return Engine<D>::captureState();
         }
+        if (capturePool_.size() < kCapturePool)
+            capturePool_.push_back(taken);
     }
-    capture_->hostStep_ = hostStep_;
-    CaptureBuffers& b = *capture_;
+    taken->hostStep_ = hostStep_;
+    CaptureBuffers& b = *taken;
     SPH_CUDA(cudaMemcpyAsync(b.dA, v_.A, N * 16, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(b.dB, v_.B, N * 16, cudaMemcpyDeviceToDevice, stream_));
     SPH_CUDA(cudaMemcpyAsync(b.dE, v_.e, N * 4, cudaMemcpyDeviceToDevice, stream_));
@@ -146,7 +162,7 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
     ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
     if (!captureTemplate_) // -parallel's setState makes none
         captureTemplate_ = std::make_shared<const ParticleSet<D>>(host_);
-    return std::make_unique<CudaStateCapture<D>>(capture_, captureTemplate_, ts, v_.prm.eos.rho0);
+    return std::make_unique<CudaStateCapture<D>>(std::move(taken), captureTemplate_, ts, v_.prm.eos.rho0);
 }
 
 template std::unique_ptr<StateCapture<2>> CudaEngine<2>::captureState();
