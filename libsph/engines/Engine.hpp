@@ -33,8 +33,12 @@ template <int D> struct EngineSettings {
     std::shared_ptr<const BoundaryGhosts<D>> ghosts;
 };
 
+// advance()'s tStop when there is none (finite: the CUDA kernels are built with fast math).
+inline constexpr double kNoStopTime = 1e300;
+
 struct AdvanceResult {
     long steps = 0;     // steps taken by this call
+    double time = 0;    // s, the time reached
     bool fault = false; // a NaN/Inf, density out of band or collapsing step was detected
     std::string faultMessage;
 };
@@ -145,11 +149,9 @@ template <int D> class Engine {
         return std::make_unique<HostStateCapture<D>>(std::move(ps), ts);
     }
     // Advances until the time reaches tTarget (the last step is shortened to land on it exactly) or maxSteps
-    // steps were taken, whichever comes first.
-    virtual AdvanceResult advance(double tTarget, long maxSteps) = 0;
-    // The time, step number and last step size now, without the state (the CUDA engine reads its step
-    // control, one small copy): the solver's run-time probes size the chunks that reach their sample times.
-    virtual TimeState timeState() = 0;
+    // steps were taken, whichever comes first; also stops after the first step that ends at or after tStop,
+    // which is not shortened (the solver's run-time probes: a sample never changes the steps).
+    virtual AdvanceResult advance(double tTarget, long maxSteps, double tStop = kNoStopTime) = 0;
     virtual Diagnostics diagnostics() = 0;
     // Whether the integrator carries state from one step into the next beyond the particle set (leapfrog:
     // the rates of its last evaluation). A restart without it is close to, but not bit-identical with, an

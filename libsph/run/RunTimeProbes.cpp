@@ -19,9 +19,19 @@ double secondsSince(Clock::time_point a) {
     return std::chrono::duration<double>(Clock::now() - a).count();
 }
 
-// The first multiple of interval after t (a sample at t itself is the one just taken).
+// The sample tolerance: a time this close below a sample time has reached it (as the engines' stop test).
+double tolerance(double t) {
+    return 1e-12 * std::max(1.0, std::abs(t));
+}
+
+// The first multiple of interval that t has not reached (a sample at t itself is the one just taken). With
+// the same tolerance as due() and the engines' stop: a time a hair below a multiple has reached it, and the
+// next sample must lie beyond, or the engine would stop at once again, with no step.
 double multipleAfter(double t, double interval) {
-    return (std::floor(t / interval + 1e-9) + 1) * interval;
+    double k = std::floor(t / interval) + 1;
+    while (t >= k * interval - tolerance(k * interval))
+        k += 1;
+    return k * interval;
 }
 
 } // namespace
@@ -77,27 +87,18 @@ template <int D> RunTimeProbes<D>::~RunTimeProbes() {
 }
 
 template <int D> bool RunTimeProbes<D>::due(double t) const {
-    return t >= next_ - 1e-12 * std::max(1.0, std::abs(next_));
-}
-
-template <int D> long RunTimeProbes<D>::stepsToNext(const TimeState& now) const {
-    if (due(now.time))
-        return 1;
-    const double dt = now.deltaT > 0 ? now.deltaT : interval_;
-    // The 1e-6 keeps a quotient a hair above a whole number (round-off) from asking for one step more.
-    const double steps = std::ceil((next_ - now.time) / dt - 1e-6);
-    return steps < 1 ? 1 : steps > 1e9 ? 1000000000L : long(steps);
+    return t >= next_ - tolerance(next_);
 }
 
 template <int D> void RunTimeProbes<D>::sample(Engine<D>& engine) {
+    const auto w0 = Clock::now();
+    finish();
+    waitSeconds_ += secondsSince(w0);
     const auto k0 = Clock::now();
     std::unique_ptr<StateCapture<D>> capture = engine.captureState();
     captureSeconds_ += secondsSince(k0);
     const double t = capture->timeState().time;
     next_ = multipleAfter(t, interval_);
-    const auto w0 = Clock::now();
-    finish();
-    waitSeconds_ += secondsSince(w0);
     inFlight_ = std::async(std::launch::async, [this, cap = std::move(capture), t]() mutable {
         const auto c0 = Clock::now();
         ParticleSet<D> ps;

@@ -37,14 +37,12 @@ template <int D> class RunTimeProbes {
     RunTimeProbes(const RunTimeProbes&) = delete;
     RunTimeProbes& operator=(const RunTimeProbes&) = delete;
 
-    double nextTime() const { return next_; } // s, the next sample is due at the first step end from here
+    // s, the next sample is due at the first step end at or after it: the engine's advance stops there
+    // (Engine::advance's tStop)
+    double nextTime() const { return next_; }
     bool due(double t) const;
-    // Steps to advance before the next sample is due, estimated from the engine's time and last step size
-    // (at least 1). A step that shrinks meanwhile leaves the time short of nextTime: the caller advances
-    // again.
-    long stepsToNext(const TimeState& now) const;
-    // Samples the engine's state now: takes a capture, waits for the previous sample (rethrowing its
-    // error), then reads this one on the worker thread.
+    // Samples the engine's state now: waits for the previous sample (rethrowing its error), takes a capture
+    // and reads it on the worker thread. So at most one probe capture is held besides the writer's.
     void sample(Engine<D>& engine);
     // Waits for the sample in flight; rethrows its error.
     void finish();

@@ -33,6 +33,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The engines' test for having reached a target time (CpuEngine::advance).
+double landingTolerance(double t) {
+    return 1e-12 * std::max(1.0, std::abs(t));
+}
+
 std::string engineName(EngineChoice c) {
     return c == EngineChoice::cpu ? "cpu" : c == EngineChoice::cuda ? "cuda" : "auto";
 }
@@ -94,17 +99,18 @@ template <int D> class TimeLoop {
             bool interrupted = false;
             const long toWriteStep = stepsToWriteStep(cd.writeSteps, ts.step); // a write at a listed step
             for (;;) {
-                long chunk = std::min({stepsLeft, chunkSteps, toWriteStep - intervalSteps});
-                if (probes_) // no further than the next sample (the step itself is not shortened)
-                    chunk = std::min(chunk, probes_->stepsToNext(engine->timeState()));
+                const long chunk = std::min({stepsLeft, chunkSteps, toWriteStep - intervalSteps});
                 auto c0 = Clock::now();
-                r = engine->advance(next, chunk);
+                // With run-time probes the engine also stops after the step that reaches the next sample
+                // time (that step is not shortened: the run takes the steps it takes without them).
+                r = engine->advance(next, chunk, probes_ ? probes_->nextTime() : kNoStopTime);
                 const double chunkWall = seconds(c0);
                 stepsLeft -= r.steps;
                 intervalSteps += r.steps;
-                if (probes_ && !r.fault && r.steps > 0 && probes_->due(engine->timeState().time))
+                if (probes_ && !r.fault && probes_->due(r.time))
                     probes_->sample(*engine);
-                if (r.fault || r.steps < chunk || stepsLeft <= 0 || intervalSteps >= toWriteStep)
+                const bool landed = r.steps < chunk && (!probes_ || r.time >= next - landingTolerance(next));
+                if (r.fault || landed || stepsLeft <= 0 || intervalSteps >= toWriteStep)
                     break; // fault, landed on next, budget spent, or at a write step
                 // Fluid outside the domain between writes: counted (cheap), removed; too many: write, stop.
                 if (engine->fluidOutsideDomain() > 0 && removeBetweenWrites(*engine, ps, ts)) {

@@ -77,6 +77,7 @@ expect "$work/doubleQuick" $? 1 "^plateau=FAIL" "^first peak=FAIL" "^impact time
 spheric() { # spheric NAME TSHIFT HSCALE TMAX [VALIDATE OPTIONS]
     local d=$work/$1
     cp -r "$src/cases/damBreak3D" "$d"
+    rm -rf "$d/postProcessing" "$d"/log.* # results of a run in the source tree's case must not leak in
     "$d/setResolution" 0.04 > /dev/null # the spacing of the fabricated log's 10850 fluid particles
     mkdir -p "$d/postProcessing/probes/0"
     {
@@ -106,6 +107,18 @@ expect "$work/same3d" $? 0 "^arrival time H1=PASS" "^arrival time H2=PASS" "^arr
 RUNTIME=1 spheric runtime3d 0 1 2.2
 expect "$work/runtime3d" $? 0 "^arrival time H1=PASS" "^reservoir=PASS" "^P1 mean=PASS"
 grep -q "probes from run-time samples" "$work/runtime3d/validate.out" || fail "runtime3d: validate did not say it read the run-time samples"
+# A restart (startFrom latestTime) adds runTimeProbes/<its start time>/: the directories are joined in time
+# order, the first one's rows up to the second one's start. Split runtime3d's samples at 0.5 s, shifting the
+# rows of the first part that come after it (they must be dropped), and check that the verdicts stay.
+d=$work/runtime3d
+for f in height pWall; do
+    mkdir -p "$d/postProcessing/runTimeProbes/0.5"
+    awk '/^#/ || $1 + 0 >= 0.5' "$d/postProcessing/runTimeProbes/0/$f" > "$d/postProcessing/runTimeProbes/0.5/$f"
+    awk '/^#/ {print; next} $1 + 0 < 0.5 {print; next} {$2 = 99; $3 = 99; $4 = 99; $5 = 99; print}' \
+        "$d/postProcessing/runTimeProbes/0/$f" > "$d/tmp.$f" && mv "$d/tmp.$f" "$d/postProcessing/runTimeProbes/0/$f"
+done
+"$d/validate" > "$d/validate.out" 2>&1
+expect "$d" $? 0 "^arrival time H1=PASS" "^reservoir=PASS" "^P1 mean=PASS" "^P4 mean=PASS"
 spheric late3d 0.05 1 2.2
 expect "$work/late3d" $? 1 "^arrival time H1=FAIL" "^arrival time H3=FAIL" "^P1 mean=PASS"
 spheric low3d 0 0.85 2.2

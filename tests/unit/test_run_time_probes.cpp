@@ -135,6 +135,45 @@ TEST_F(RunTimeProbesCase, EachSampleIsTheFirstStepEndAtOrAfterAMultipleAndTheRun
     }
 }
 
+// Adapted steps, a sample interval that does not divide the write interval, a first step (controlDict's
+// deltaT) far from the adapted ones, and landings on the write times: each sample is still the first step end
+// at or after its multiple, as a run that samples every step shows (it takes the same steps).
+TEST_F(RunTimeProbesCase, AdaptedStepsSampleTheFirstStepEndAtOrAfterEachMultiple) {
+    const std::map<std::string, std::string> keys = {
+        {"endTime", "0.02"}, {"writeInterval", "0.003"}, {"deltaT", "1.0e-5"}};
+    control(keys);
+    seed();
+    auto everyStep = keys;
+    everyStep["probeInterval"] = "1e-9";
+    control(everyStep);
+    run();
+    const State reference = latest();
+    const std::vector<double> stepEnds = readTable(probesDir() / "height").times;
+    ASSERT_GT(stepEnds.size(), 60u) << "a sample at every step";
+    for (std::size_t k = 1; k < stepEnds.size(); ++k)
+        ASSERT_GT(stepEnds[k], stepEnds[k - 1]);
+
+    for (const auto& t : listTimeDirectories(dir_))
+        if (t.time > 0)
+            fs::remove_all(t.path);
+    auto probed = keys;
+    probed["probeInterval"] = "0.001";
+    control(probed);
+    run(1000); // long chunks: the engine, not the chunking, must stop at the sample steps
+    const State withProbes = latest();
+    expectIdentical(reference.ts, withProbes.ts);
+    expectIdentical(reference.ps, withProbes.ps);
+    const std::vector<double> samples = readTable(probesDir() / "height").times;
+    ASSERT_EQ(samples.size(), 21u);
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+        const double multiple = 0.001 * double(k);
+        const auto first =
+            std::find_if(stepEnds.begin(), stepEnds.end(), [&](double t) { return t >= multiple - 1e-12; });
+        ASSERT_NE(first, stepEnds.end());
+        EXPECT_EQ(samples[k], *first) << "sample " << k << " (" << multiple << " s)";
+    }
+}
+
 TEST_F(RunTimeProbesCase, BadProbeSettingsAreInputErrorsNamingTheKey) {
     control({});
     seed();

@@ -92,8 +92,9 @@ struct StepModel {
     }
     // CudaEngine::advance: kBeginAdvance, then graphs (a sort and 25 steps) until done or faulted; returns
     // the Control as readControl gives it to the host.
-    Control advance(double tTarget, int maxSteps) {
+    Control advance(double tTarget, int maxSteps, double tStop = 1e300) { // 1e300: kNoStopTime (Engine.hpp)
         c.tTarget = tTarget;
+        c.tStop = tStop;
         c.maxSteps = maxSteps;
         c.stepsThisCall = 0;
         c.done = 0;
@@ -188,6 +189,40 @@ TEST(StepControl, FusedLeapfrogTakesTheStepsOfTheSeparateKernels) {
             << "the moves no longer use up the skin: the test lost power";
         std::printf("[step control] adjust %d: %lld steps, %zu sorts, t = %.9g s, the same both ways\n",
                     adjust, fused.c.step, count(fused.events, 'S'), fused.c.t);
+    }
+}
+
+// The run-time probes' stop (advance's tStop): both sequences end after the first step that reaches it,
+// without shortening that step, and continuing takes the steps of an advance that had no stop.
+TEST(StepControl, AStopTimeEndsTheAdvanceAfterTheStepThatReachesItUnshortened) {
+    for (bool fused : {true, false}) {
+        StepModel stopped = model(fused, true), straight = model(fused, true);
+        const double target = 300 * 2e-5;
+        const double stops[] = {13.3 * 2e-5, 41.7 * 2e-5, 90.05 * 2e-5};
+        std::vector<double> stopTimes;
+        for (double stop : stops) {
+            const Control c = stopped.advance(target, 100000, stop);
+            EXPECT_EQ(c.done, 1);
+            EXPECT_GE(c.t, stop) << "the step that reaches the stop time ends the advance";
+            EXPECT_LT(c.t - double(c.dt), stop) << "and it is the first to reach it";
+            EXPECT_NE(c.t, stop) << "not shortened to land on it";
+            stopTimes.push_back(c.t);
+        }
+        const Control a = stopped.advance(target, 100000), b = straight.advance(target, 100000);
+        EXPECT_EQ(a.t, b.t); // stepsThisCall differs: the stopped run's last advance began later
+        EXPECT_EQ(a.dt, b.dt);
+        EXPECT_EQ(a.step, b.step);
+        EXPECT_EQ(a.done, 1);
+        EXPECT_EQ(a.sinceSort, b.sinceSort);
+        EXPECT_EQ(a.t, target);
+        ASSERT_EQ(stopped.events.size(), straight.events.size());
+        expectSameEvents(stopped, straight, straight.events.size());
+        for (double t : stopTimes) { // each stop time is a step end of the straight run
+            bool found = false;
+            for (const Event& e : straight.events)
+                found = found || (e.kind == 'D' && e.t == t);
+            EXPECT_TRUE(found) << "fused " << fused << ": no step of the straight run ends at " << t;
+        }
     }
 }
 

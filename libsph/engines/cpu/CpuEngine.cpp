@@ -303,10 +303,12 @@ template <int D> bool CpuEngine<D>::checkState(AdvanceResult& res) const {
     return true;
 }
 
-template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSteps) {
+template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSteps, double tStop) {
     AdvanceResult res;
     const double tiny = 1e-12 * std::max(1.0, std::abs(tTarget));
-    while (res.steps < maxSteps && ts_.time < tTarget - tiny) {
+    const double stopTiny = 1e-12 * std::max(1.0, std::abs(tStop));
+    res.time = ts_.time;
+    while (res.steps < maxSteps && ts_.time < tTarget - tiny && ts_.time < tStop - stopTiny) {
         if (ratesToEvaluate(res.steps == 0))
             evaluateRates(rates_);
         ratesValid_ = true; // evaluated now, or every rank that owns particles kept valid ones
@@ -330,6 +332,7 @@ template <int D> AdvanceResult CpuEngine<D>::advance(double tTarget, long maxSte
         ts_.step += 1;
         ts_.deltaT = dt;
         ++res.steps;
+        res.time = ts_.time;
         bool ok = checkState(res);
         if (halo_ && halo_->anyRank(!ok) && ok) { // every rank stops at the same step
             res.fault = true;

@@ -13,8 +13,7 @@ template <int D> class CpuEngine final : public Engine<D> {
     std::string name() const override { return "cpu"; }
     void setState(const ParticleSet<D>& ps, const TimeState& ts) override;
     void getState(ParticleSet<D>& ps, TimeState& ts) override;
-    AdvanceResult advance(double tTarget, long maxSteps) override;
-    TimeState timeState() override { return ts_; }
+    AdvanceResult advance(double tTarget, long maxSteps, double tStop = kNoStopTime) override;
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override;
     bool carriesStateBetweenSteps() const override { return s_.integrator == IntegratorType::leapfrog; }

@@ -245,8 +245,9 @@ template <int D> void CudaEngine<D>::buildGraph() {
     SPH_CUDA(cudaGraphDestroy(graph));
 }
 
-__global__ void kBeginAdvance(Control* c, double tTarget, int maxSteps) {
+__global__ void kBeginAdvance(Control* c, double tTarget, int maxSteps, double tStop) {
     c->tTarget = tTarget;
+    c->tStop = tStop;
     c->maxSteps = maxSteps;
     c->stepsThisCall = 0;
     c->done = 0;
@@ -266,18 +267,18 @@ template <int D> Control CudaEngine<D>::readControl() {
     return c;
 }
 
-template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSteps) {
+template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSteps, double tStop) {
     if (halo_)
-        return advanceDecomposed(tTarget, maxSteps);
+        return advanceDecomposed(tTarget, maxSteps, tStop);
     AdvanceResult res;
     int limit = int(std::min<long>(maxSteps, 1 << 30));
-    kBeginAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit);
+    kBeginAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit, tStop);
     SPH_CUDA_LAUNCH("begin advance");
     Control c = readControl();
     long long startStep = c.step;
     while (!c.done && !c.fault) {
         // Launch about as many graphs as the remaining time needs at the last step size, then check once.
-        double est = lastDt_ > 0 ? (tTarget - c.t) / lastDt_ : 1.0;
+        double est = lastDt_ > 0 ? (std::min(tTarget, tStop) - c.t) / lastDt_ : 1.0;
         long want = std::clamp<long>(long(est * 1.05) + 1, 1, limit - c.stepsThisCall + 1);
         int launches = int(std::clamp<long>((want + stepsPerGraph_ - 1) / stepsPerGraph_, 1, 400));
         for (int k = 0; k < launches; ++k)
@@ -288,6 +289,7 @@ template <int D> AdvanceResult CudaEngine<D>::advance(double tTarget, long maxSt
             lastDt_ = std::max(1e-30, double(c.dt));
     }
     res.steps = long(c.step - startStep);
+    res.time = c.t;
     faultResult(c, res);
     return res;
 }

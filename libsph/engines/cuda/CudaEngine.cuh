@@ -40,8 +40,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     // A device-side copy of the state, then its copy to pinned memory on a second stream
     // (CudaStateCapture.cu).
     std::unique_ptr<StateCapture<D>> captureState() override;
-    AdvanceResult advance(double tTarget, long maxSteps) override;
-    TimeState timeState() override; // CudaEngineReadBack.cu
+    AdvanceResult advance(double tTarget, long maxSteps, double tStop = kNoStopTime) override;
     Diagnostics diagnostics() override;
     double bytesPerParticle() const override { return n_ ? double(deviceBytes_) / double(n_) : 0.0; }
     // Carried state and the out-of-domain count: CudaEngineCarried.cu.
@@ -76,7 +75,7 @@ template <int D> class CudaEngine final : public Engine<D> {
     void faultResult(const Control& c, AdvanceResult& res) const;
     // -parallel (CudaEngineDecomposed.cu): the host-driven step loop, a step at a time with the collective
     // calls of the CPU engine; the halo refresh; growing the arrays while keeping the owned entries.
-    AdvanceResult advanceDecomposed(double tTarget, long maxSteps);
+    AdvanceResult advanceDecomposed(double tTarget, long maxSteps, double tStop);
     // Before every evaluation: a new halo list and a sort when fullRefreshDue_ (after setState, or once some
     // rank has used up its skin), otherwise the current values of the same halo particles
     // (refreshHaloValues).

@@ -34,8 +34,9 @@ namespace sph::cuda {
 
 namespace {
 
-__global__ void kBeginDecomposedAdvance(Control* c, double tTarget, int maxSteps) {
+__global__ void kBeginDecomposedAdvance(Control* c, double tTarget, int maxSteps, double tStop) {
     c->tTarget = tTarget;
+    c->tStop = tStop;
     c->maxSteps = maxSteps;
     c->stepsThisCall = 0;
     c->done = 0;
@@ -61,17 +62,18 @@ template <int D> void CudaEngine<D>::setHaloExchange(HaloExchange<D>* h) {
     fullRefreshDue_ = true; // the next evaluation makes the halo (and the overlap's edge marks) anew
 }
 
-template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, long maxSteps) {
+template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, long maxSteps, double tStop) {
     AdvanceResult res;
     const int limit = int(std::min<long>(maxSteps, 1 << 30));
-    kBeginDecomposedAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit);
+    kBeginDecomposedAdvance<<<1, 1, 0, stream_>>>(v_.ctrl, tTarget, limit, tStop);
     SPH_CUDA_LAUNCH("begin advance");
     Control c = readControl();
     const long long startStep = c.step;
     const bool leapfrog = s_.integrator == IntegratorType::leapfrog;
     const double tiny = 1e-12 * std::max(1.0, std::abs(tTarget));
     bool first = true;
-    while (c.stepsThisCall < limit && c.t < tTarget - tiny) {
+    const double stopTiny = 1e-12 * std::max(1.0, std::abs(tStop));
+    while (c.stepsThisCall < limit && c.t < tTarget - tiny && c.t < tStop - stopTiny) {
         // As CpuEngine::ratesToEvaluate: leapfrog keeps its rates, but after setState the ranks decide
         // together whether to evaluate (a rank that owns nothing votes no).
         const bool evaluate = !leapfrog ? true
@@ -129,6 +131,7 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
     if (c.stepsThisCall > 0)
         lastDt_ = std::max(1e-30, double(c.dt));
     res.steps = long(c.step - startStep);
+    res.time = c.t;
     if (!res.fault)
         faultResult(c, res);
     return res;
@@ -136,7 +139,7 @@ template <int D> AdvanceResult CudaEngine<D>::advanceDecomposed(double tTarget, 
 
 template void CudaEngine<2>::setHaloExchange(HaloExchange<2>*);
 template void CudaEngine<3>::setHaloExchange(HaloExchange<3>*);
-template AdvanceResult CudaEngine<2>::advanceDecomposed(double, long);
-template AdvanceResult CudaEngine<3>::advanceDecomposed(double, long);
+template AdvanceResult CudaEngine<2>::advanceDecomposed(double, long, double);
+template AdvanceResult CudaEngine<3>::advanceDecomposed(double, long, double);
 
 } // namespace sph::cuda

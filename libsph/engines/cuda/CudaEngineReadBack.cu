@@ -26,15 +26,6 @@ template <int D> void CudaEngine<D>::getState(ParticleSet<D>& ps, TimeState& ts)
     ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
 }
 
-template <int D> TimeState CudaEngine<D>::timeState() {
-    const Control c = readControl();
-    TimeState ts;
-    ts.time = c.t;
-    ts.step = c.step;
-    ts.deltaT = c.dt > 0 ? c.dt : lastDt_;
-    return ts;
-}
-
 template <int D> Diagnostics CudaEngine<D>::diagnostics() {
     ParticleSet<D> ps;
     TimeState ts;
@@ -94,8 +85,6 @@ template <int D> std::string CudaEngine<D>::kernelChoices() const {
                                         : "leapfrog drift and corrector apart");
 }
 
-template TimeState CudaEngine<2>::timeState();
-template TimeState CudaEngine<3>::timeState();
 template void CudaEngine<2>::getState(ParticleSet<2>&, TimeState&);
 template Diagnostics CudaEngine<2>::diagnostics();
 template std::vector<std::vector<std::uint32_t>> CudaEngine<2>::neighbourSets(double);

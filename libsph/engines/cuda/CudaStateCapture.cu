@@ -132,7 +132,10 @@ template <int D> std::unique_ptr<StateCapture<D>> CudaEngine<D>::captureState() 
             taken = std::make_shared<CaptureBuffers>(N, loBytes, hostStep_);
         } catch (const Error&) {
             (void)cudaGetLastError(); // an out-of-memory error is not sticky; clear it
-            captureFailedFor_ = n_;
+            // No room even for one set: never try again. With sets in the pool (all held now), only this
+            // capture downloads directly.
+            if (capturePool_.empty())
+                captureFailedFor_ = n_;
             return Engine<D>::captureState();
         }
         if (capturePool_.size() < kCapturePool)

@@ -16,6 +16,7 @@ namespace sph::cuda {
 struct Control {
     double t;       // s, current time
     double tTarget; // s, the advance() target
+    double tStop;   // s, advance() also ends after the first step ending at or after it (kNoStopTime: none)
     float dt;       // s, step being taken
     int done;       // 1 once tTarget or maxSteps is reached: every later kernel returns at once
     int needSort;   // 1 when some particle moved more than half the skin since the last sort
@@ -89,7 +90,8 @@ SPH_HD bool halted(const Control* c) {
 // on tTarget exactly when it would overshoot it or leave a sliver) and *t the time it ends at.
 SPH_HD int plannedStep(const Control* c, const StepSettings& s, float* dt, double* t) {
     const double tiny = 1e-12 * fmax(1.0, fabs(c->tTarget));
-    if (c->t >= c->tTarget - tiny || c->stepsThisCall >= c->maxSteps)
+    const double stopTiny = 1e-12 * fmax(1.0, fabs(c->tStop));
+    if (c->t >= c->tTarget - tiny || c->t >= c->tStop - stopTiny || c->stepsThisCall >= c->maxSteps)
         return 0;
     const float dtMin = floatOfBits(c->dtMinBits);
     const float d = s.adjustTimeStep ? fminf(s.maxCo * dtMin, s.maxDeltaT) : s.fixedDt;
