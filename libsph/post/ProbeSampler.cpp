@@ -197,17 +197,24 @@ template <int D> ParticleSet<D> ProbeSampler<D>::nearProbes(const ParticleSet<D>
         }
         boxes.push_back(b);
     }
-    std::vector<std::size_t> keep;
-    for (std::size_t i = 0; i < ps.size(); ++i)
+    // Flagged in parallel (a million particles in 3D), gathered in order.
+    const long long n = (long long)ps.size();
+    std::vector<unsigned char> near(ps.size(), 0);
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < n; ++i)
         for (const auto& b : boxes) {
             bool in = true;
             for (int k = 0; k < D && in; ++k)
-                in = ps.x[k][i] >= b.lo[k] && ps.x[k][i] <= b.hi[k];
+                in = ps.x[k][std::size_t(i)] >= b.lo[k] && ps.x[k][std::size_t(i)] <= b.hi[k];
             if (in) {
-                keep.push_back(i);
+                near[std::size_t(i)] = 1;
                 break;
             }
         }
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (near[i])
+            keep.push_back(i);
     ParticleSet<D> out;
     out.resize(keep.size());
     for (std::size_t j = 0; j < keep.size(); ++j) {

@@ -101,10 +101,11 @@ template <int D> void RunTimeProbes<D>::sample(Engine<D>& engine) {
     next_ = multipleAfter(t, interval_);
     inFlight_ = std::async(std::launch::async, [this, cap = std::move(capture), t]() mutable {
         const auto c0 = Clock::now();
-        ParticleSet<D> ps;
-        cap->collect(ps);
+        // Into the same set every time: its arrays keep their memory, so a collect copies into pages already
+        // touched instead of faulting in ~100 MB anew (1.15M particles).
+        cap->collect(scratch_);
         cap.reset(); // the engine may reuse the capture's buffers
-        append(t, sampler_.sample(sampler_.nearProbes(ps)));
+        append(t, sampler_.sample(sampler_.nearProbes(scratch_)));
         return secondsSince(c0);
     });
     ++samples_;

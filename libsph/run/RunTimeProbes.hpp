@@ -64,6 +64,7 @@ template <int D> class RunTimeProbes {
     };
     std::vector<File> files_;      // p, pWall, height: those probesDict has probes for
     std::future<double> inFlight_; // the worker's sample: its seconds of work
+    ParticleSet<D> scratch_;       // the worker's copy of the captured state, reused
     long samples_ = 0;
     double captureSeconds_ = 0; // s, time-loop thread: taking the captures
     double waitSeconds_ = 0;    // s, time-loop thread: waiting for the previous sample
