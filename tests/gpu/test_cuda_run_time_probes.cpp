@@ -14,24 +14,6 @@
 namespace sph::test {
 namespace {
 
-std::vector<std::vector<double>> readRows(const fs::path& f) {
-    std::ifstream is(f);
-    EXPECT_TRUE(is) << f;
-    std::vector<std::vector<double>> rows;
-    std::string line;
-    while (std::getline(is, line)) {
-        if (line.empty() || line[0] == '#')
-            continue;
-        std::istringstream ls(line);
-        std::vector<double> row;
-        double v;
-        while (ls >> v)
-            row.push_back(v);
-        rows.push_back(row);
-    }
-    return rows;
-}
-
 using CudaRunTimeProbes = ReliabilityCase;
 
 TEST_F(CudaRunTimeProbes, SamplesMatchTheWrittenStatesAndTheRunIsUnchanged) {
@@ -49,9 +31,7 @@ heightGauges: [4.0, 12.0]
     seed();
     run();
     const State plain = latest();
-    for (const auto& t : listTimeDirectories(dir_))
-        if (t.time > 0)
-            fs::remove_all(t.path);
+    removeLaterTimes();
     auto probed = keys;
     probed["probeInterval"] = "0.001";
     control(probed);
@@ -62,7 +42,9 @@ heightGauges: [4.0, 12.0]
     expectIdentical(plain.ps, withProbes.ps);
 
     const fs::path out = dir_ / "postProcessing" / "runTimeProbes" / "0";
-    const auto p = readRows(out / "p"), w = readRows(out / "pWall"), h = readRows(out / "height");
+    const ProbesFile pf = readProbesFile(out / "p"), wf = readProbesFile(out / "pWall"),
+                     hf = readProbesFile(out / "height");
+    const auto &p = pf.rows, &w = wf.rows, &h = hf.rows;
     ASSERT_EQ(p.size(), 21u);
     ASSERT_EQ(w.size(), 21u);
     ASSERT_EQ(h.size(), 21u);
@@ -75,17 +57,17 @@ heightGauges: [4.0, 12.0]
                                       makeEngineSettings<2>(dicts, s.meta).params, s.ps);
         const ProbeReadings r = sampler.sample(s.ps);
         for (std::size_t k = 0; k < p.size(); ++k) {
-            if (std::abs(p[k][0] - s.ts.time) > 1e-12)
+            if (std::abs(pf.times[k] - s.ts.time) > 1e-12)
                 continue;
             ++matched;
             const auto close = [](double file, double want) {
                 return std::abs(file - want) <= 1e-7 * (std::abs(want) + 1);
             };
-            EXPECT_TRUE(close(p[k][1], r.p[0])) << "t = " << s.ts.time;
+            EXPECT_TRUE(close(p[k][0], r.p[0])) << "t = " << s.ts.time;
             for (std::size_t i = 0; i < 2; ++i)
-                EXPECT_TRUE(close(w[k][1 + i], r.pWall[i])) << "pWall" << i << " t = " << s.ts.time;
+                EXPECT_TRUE(close(w[k][i], r.pWall[i])) << "pWall" << i << " t = " << s.ts.time;
             for (std::size_t i = 0; i < 2; ++i)
-                EXPECT_TRUE(close(h[k][1 + i], r.height[i])) << "height" << i << " t = " << s.ts.time;
+                EXPECT_TRUE(close(h[k][i], r.height[i])) << "height" << i << " t = " << s.ts.time;
         }
     }
     EXPECT_EQ(matched, 6u) << "a sample at each written time, 0 to 0.02 s";

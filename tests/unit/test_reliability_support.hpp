@@ -95,6 +95,13 @@ class ReliabilityCase : public ::testing::Test {
         return lastLog_;
     }
 
+    // Removes every time directory after 0/, for a second run from the same start.
+    void removeLaterTimes() const {
+        for (const auto& t : listTimeDirectories(dir_))
+            if (t.time > 0)
+                fs::remove_all(t.path);
+    }
+
     struct State {
         ParticleSet<2> ps;
         TimeState ts;
@@ -129,6 +136,32 @@ class ReliabilityCase : public ::testing::Test {
     fs::path dir_;
     std::string lastLog_;
 };
+
+// An OpenFOAM probes file (postProcessing/probes/<t>/p, .../runTimeProbes/<t>/p): the times and each time's
+// values, '#' lines skipped.
+struct ProbesFile {
+    std::vector<double> times;
+    std::vector<std::vector<double>> rows;
+};
+inline ProbesFile readProbesFile(const fs::path& f) {
+    std::ifstream is(f);
+    EXPECT_TRUE(is) << f;
+    ProbesFile t;
+    std::string line;
+    while (std::getline(is, line)) {
+        if (line.empty() || line[0] == '#')
+            continue;
+        std::istringstream ls(line);
+        double time, v;
+        ls >> time;
+        std::vector<double> row;
+        while (ls >> v)
+            row.push_back(v);
+        t.times.push_back(time);
+        t.rows.push_back(row);
+    }
+    return t;
+}
 
 inline void expectIdentical(const ParticleSet<2>& a, const ParticleSet<2>& b) {
     ASSERT_EQ(a.size(), b.size());

@@ -25,30 +25,7 @@ wallPressureProbes:
 heightGauges: [4.0, 12.0]
 )";
 
-struct Table {
-    std::vector<double> times;
-    std::vector<std::vector<double>> rows;
-};
-
-Table readTable(const fs::path& f) {
-    std::ifstream is(f);
-    EXPECT_TRUE(is) << f;
-    Table t;
-    std::string line;
-    while (std::getline(is, line)) {
-        if (line.empty() || line[0] == '#')
-            continue;
-        std::istringstream ls(line);
-        double time, v;
-        ls >> time;
-        std::vector<double> row;
-        while (ls >> v)
-            row.push_back(v);
-        t.times.push_back(time);
-        t.rows.push_back(row);
-    }
-    return t;
-}
+using Table = ProbesFile;
 
 class RunTimeProbesCase : public ReliabilityCase {
   protected:
@@ -64,8 +41,8 @@ TEST_F(RunTimeProbesCase, SamplesAtTheWrittenTimesEqualTheProbesUtilityReadings)
     seed();
     const std::string log = run();
     EXPECT_NE(log.find("Probes = 6 samples every 0.002 s"), std::string::npos) << log;
-    const Table p = readTable(probesDir() / "p"), w = readTable(probesDir() / "pWall"),
-                h = readTable(probesDir() / "height");
+    const Table p = readProbesFile(probesDir() / "p"), w = readProbesFile(probesDir() / "pWall"),
+                h = readProbesFile(probesDir() / "height");
     ASSERT_EQ(p.times.size(), 6u);
     ASSERT_EQ(w.times, p.times);
     ASSERT_EQ(h.times, p.times);
@@ -114,9 +91,7 @@ TEST_F(RunTimeProbesCase, EachSampleIsTheFirstStepEndAtOrAfterAMultipleAndTheRun
     seed();
     run(7);
     const State plain = latest();
-    for (const auto& t : listTimeDirectories(dir_))
-        if (t.time > 0)
-            fs::remove_all(t.path);
+    removeLaterTimes();
     auto withProbes = fixed;
     withProbes["probeInterval"] = "3.5e-4";
     control(withProbes);
@@ -125,7 +100,7 @@ TEST_F(RunTimeProbesCase, EachSampleIsTheFirstStepEndAtOrAfterAMultipleAndTheRun
     expectIdentical(plain.ts, probed.ts);
     expectIdentical(plain.ps, probed.ps);
 
-    const Table p = readTable(probesDir() / "p");
+    const Table p = readProbesFile(probesDir() / "p");
     const double I = 3.5e-4, dt = 1e-4;
     ASSERT_EQ(p.times.size(), std::size_t(std::floor(0.006 / I)) + 1);
     EXPECT_EQ(p.times[0], 0.0);
@@ -148,14 +123,12 @@ TEST_F(RunTimeProbesCase, AdaptedStepsSampleTheFirstStepEndAtOrAfterEachMultiple
     control(everyStep);
     run();
     const State reference = latest();
-    const std::vector<double> stepEnds = readTable(probesDir() / "height").times;
+    const std::vector<double> stepEnds = readProbesFile(probesDir() / "height").times;
     ASSERT_GT(stepEnds.size(), 60u) << "a sample at every step";
     for (std::size_t k = 1; k < stepEnds.size(); ++k)
         ASSERT_GT(stepEnds[k], stepEnds[k - 1]);
 
-    for (const auto& t : listTimeDirectories(dir_))
-        if (t.time > 0)
-            fs::remove_all(t.path);
+    removeLaterTimes();
     auto probed = keys;
     probed["probeInterval"] = "0.001";
     control(probed);
@@ -163,7 +136,7 @@ TEST_F(RunTimeProbesCase, AdaptedStepsSampleTheFirstStepEndAtOrAfterEachMultiple
     const State withProbes = latest();
     expectIdentical(reference.ts, withProbes.ts);
     expectIdentical(reference.ps, withProbes.ps);
-    const std::vector<double> samples = readTable(probesDir() / "height").times;
+    const std::vector<double> samples = readProbesFile(probesDir() / "height").times;
     ASSERT_EQ(samples.size(), 21u);
     for (std::size_t k = 1; k < samples.size(); ++k) {
         const double multiple = 0.001 * double(k);
