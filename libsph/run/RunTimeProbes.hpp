@@ -48,7 +48,6 @@ template <int D> class RunTimeProbes {
     void finish();
     // One log line: samples, interval, files, and what they cost the time loop.
     std::string summary() const;
-    const std::filesystem::path& directory() const { return dir_; }
 
   private:
     void append(double time, const ProbeReadings& r); // one row in each file, flushed
